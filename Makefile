@@ -1,0 +1,28 @@
+# make run   : create .venv if needed, install, run the `quick` suite to its report
+# make test  : create .venv if needed, install with the test extra, run the tests
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+
+.PHONY: run test bench clean
+
+$(BIN)/python:
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+
+$(STAMP): $(BIN)/python pyproject.toml setup.py
+	$(BIN)/python -m pip install --quiet -e '.[test]'
+	touch $(STAMP)
+
+run: $(STAMP)
+	$(BIN)/hacob-mj run quick
+
+test: $(STAMP)
+	MUJOCO_GL=$${MUJOCO_GL:-egl} $(BIN)/python -m pytest -q
+
+bench: $(STAMP)
+	$(BIN)/hacob-mj bench
+
+clean:
+	rm -rf $(VENV) build *.egg-info

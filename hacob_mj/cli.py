@@ -1,0 +1,42 @@
+"""The ``hacob-mj`` command. Each sub-command lives in ``hacob_mj.commands.<name>`` and
+defines ``add_parser(subparsers)`` (which sets ``func``); this module only dispatches, so
+sub-commands are added without touching the others."""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+COMMANDS = ("list", "trial", "run", "analyze", "render", "bench")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="hacob-mj",
+        description="HACOB (Forestier & Oudeyer, CogSci 2016) in MuJoCo: curiosity-driven tool use.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for name in COMMANDS:
+        try:
+            module = importlib.import_module(f"hacob_mj.commands.{name}")
+        except ModuleNotFoundError as err:
+            if err.name != f"hacob_mj.commands.{name}":
+                raise
+            continue  # sub-command not built yet
+        module.add_parser(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except (ValueError, KeyError, FileNotFoundError) as err:
+        msg = err.args[0] if isinstance(err, KeyError) and err.args else err
+        print(f"hacob-mj {args.command}: error: {msg}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,84 @@
+"""Discrete DMPs exactly as the 2016 code rolled them out (DESIGN.md section 3).
+
+Four DMPs (3 joints + gripper), 2 basis functions each, start y0 = 0 at rest. The 2016
+code used ``pydmps`` with dt = 2/50 for a run time of 1, so the 50 recorded steps cover
+twice the nominal movement: that is what produced the published data, so we keep it.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+N_DMPS = 4
+N_BFS = 2
+N_STEPS = 50
+DT = 2.0 / N_STEPS
+ALPHA_Y = 25.0
+BETA_Y = ALPHA_Y / 4.0
+ALPHA_X = 1.0
+WEIGHT_SCALE = 500.0
+N_PARAMS = N_DMPS * (N_BFS + 1)
+
+CENTRES = -np.log(np.linspace(np.exp(-1.0), 1.05 - np.exp(-1.0), N_BFS))
+WIDTHS = 2.0**1.5 / CENTRES
+
+
+def _canonical() -> tuple[np.ndarray, np.ndarray]:
+    """Phase x_t and normalised basis activations psi_t / sum(psi_t) of the 50 steps.
+
+    They do not depend on the parameters, so they are computed once.
+    """
+    xs = np.empty(N_STEPS)
+    x = 1.0
+    for t in range(N_STEPS):
+        x += -ALPHA_X * x * DT
+        xs[t] = x
+    psi = np.exp(-WIDTHS[None, :] * (xs[:, None] - CENTRES[None, :]) ** 2)
+    return xs, psi / psi.sum(axis=1, keepdims=True)
+
+
+PHASE, PSI_NORM = _canonical()
+
+
+def check_motor(m: np.ndarray, n_params: int = N_PARAMS) -> np.ndarray:
+    """Validate motor parameters: shape (n_params,) or (n, n_params), finite. Returns float64 2-D."""
+    arr = np.asarray(m, dtype=float)
+    squeeze_ok = arr.ndim == 1
+    if arr.ndim == 1:
+        arr = arr[None, :]
+    if arr.ndim != 2 or arr.shape[1] != n_params:
+        raise ValueError(
+            f"motor parameters must have shape ({n_params},) or (n, {n_params}); got {np.shape(m)}"
+        )
+    if not np.all(np.isfinite(arr)):
+        bad = np.argwhere(~np.isfinite(arr))
+        raise ValueError(
+            f"motor parameters must be finite; got {arr[tuple(bad[0])]} at index "
+            f"{tuple(int(i) for i in bad[0]) if not squeeze_ok else int(bad[0][1])}"
+        )
+    return arr
+
+
+def rollout(m: np.ndarray, n_dmps: int = N_DMPS) -> np.ndarray:
+    """Trajectory of the DMPs driven by motor parameters ``m``, before clipping.
+
+    ``m``: (3 n_dmps,) or (n, 3 n_dmps), clipped to [-1, 1]; ``m[:2 n_dmps]`` are the basis
+    weights dimension-major (w[d, b] = 500 m[2d + b]), ``m[2 n_dmps:]`` the goals.
+    Returns (50, n_dmps), or (n, 50, n_dmps) for a batch.
+    """
+    single = np.ndim(m) == 1
+    params = np.clip(check_motor(m, n_dmps * (N_BFS + 1)), -1.0, 1.0)
+    n = params.shape[0]
+    w = WEIGHT_SCALE * params[:, : n_dmps * N_BFS].reshape(n, n_dmps, N_BFS)
+    goal = params[:, n_dmps * N_BFS :]
+    # forcing term f_t = x_t (goal - y0) (psi_t . w) / sum psi_t, with y0 = 0
+    forcing = PHASE[:, None, None] * goal[None] * np.einsum("tb,ndb->tnd", PSI_NORM, w)
+    y = np.zeros((n, n_dmps))
+    dy = np.zeros((n, n_dmps))
+    out = np.empty((N_STEPS, n, n_dmps))
+    for t in range(N_STEPS):
+        ddy = ALPHA_Y * (BETA_Y * (goal - y) - dy) + forcing[t]
+        dy += ddy * DT
+        y += dy * DT
+        out[t] = y
+    out = out.transpose(1, 0, 2)
+    return out[0] if single else out

@@ -1,0 +1,67 @@
+"""The registry of worlds: ``envs.load(name)``.
+
+A world registers a factory (which may import MuJoCo lazily) and a spec factory (plain
+data, no simulator) so that the measures can read a world's layout cheaply.
+"""
+from __future__ import annotations
+
+from typing import Callable
+
+from .base import World
+from .spec import WorldSpec
+
+_WORLDS: dict[str, tuple[Callable[..., World], Callable[[], WorldSpec], str]] = {}
+
+
+def register(name: str, factory: Callable[..., World], spec: Callable[[], WorldSpec],
+             description: str = "") -> None:
+    _WORLDS[name] = (factory, spec, description)
+
+
+def names() -> list[str]:
+    return sorted(_WORLDS)
+
+
+def describe() -> dict[str, str]:
+    return {name: _WORLDS[name][2] for name in names()}
+
+
+def _entry(name: str):
+    if name not in _WORLDS:
+        raise KeyError(f"unknown world {name!r}; known worlds: {', '.join(names())}")
+    return _WORLDS[name]
+
+
+def load(name: str, **kwargs) -> World:
+    """Build the world registered as ``name`` (an error lists the known names)."""
+    return _entry(name)[0](**kwargs)
+
+
+def spec(name: str) -> WorldSpec:
+    """The world's spec without building the world (no simulator is loaded)."""
+    return _entry(name)[1]()
+
+
+def _planar_mujoco(**kwargs):
+    from .planar_mujoco import MujocoPlanarWorld
+    return MujocoPlanarWorld(**kwargs)
+
+
+def _planar_kinematic(**kwargs):
+    from .kinematic import KinematicPlanarWorld
+    return KinematicPlanarWorld(**kwargs)
+
+
+def _planar_spec(name):
+    def build():
+        from .planar_spec import planar_spec
+        return planar_spec(name)
+    return build
+
+
+register("planar_tools", _planar_mujoco, _planar_spec("planar_tools"),
+         "the paper's 2D world in MuJoCo (3-joint arm + gripper, 2 sticks, ball, 10 boxes)")
+register("planar_tools_kinematic", _planar_kinematic, _planar_spec("planar_tools_kinematic"),
+         "the same world as the paper's exact kinematic rules (fast, the fidelity oracle)")
+
+__all__ = ["World", "WorldSpec", "load", "names", "spec", "register", "describe"]

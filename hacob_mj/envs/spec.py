@@ -1,0 +1,97 @@
+"""What a world tells the learner and the measures about itself, as plain data.
+
+A ``WorldSpec`` is everything outside the world that depends on it: the motor and sensory
+spaces with their bounds, the hierarchy of sensorimotor modules the HACOB learner builds on
+them, and how the measures read an outcome (behaviour categories, exploration grids). It is
+cheap to build and needs no simulator, so the analysis of a trial file can ask for the
+spec of the world that produced it without loading MuJoCo.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Space:
+    """A named slice of a vector (motor or sensory) with its bounds."""
+
+    name: str
+    slice: slice
+    low: np.ndarray
+    high: np.ndarray
+
+    @property
+    def dim(self) -> int:
+        return self.slice.stop - self.slice.start
+
+    @property
+    def diagonal(self) -> float:
+        return float(np.linalg.norm(self.high - self.low))
+
+
+@dataclass(frozen=True)
+class Module:
+    """One sensorimotor model of the hierarchy: it maps ``input`` to ``output``.
+
+    ``input`` is ``"motor"`` for the bottom module, else the name of a sensory space that
+    is the output of the module(s) below. ``number`` follows DESIGN.md (1-6 in 2D).
+    """
+
+    number: int
+    name: str
+    input: str
+    output: str
+
+
+@dataclass(frozen=True)
+class BehaviourRule:
+    """DESIGN.md section 6: 'object' if the ball moved, else 'stick' if a magnet moved.
+
+    Each entry is (outcome index, rest value); a value counts as moved when it differs
+    from its rest value by more than ``tolerance``.
+    """
+
+    object: tuple[tuple[int, float], ...]
+    stick: tuple[tuple[int, float], ...]
+    tolerance: float = 0.01
+
+
+@dataclass(frozen=True)
+class WorldSpec:
+    name: str
+    motor_dim: int
+    motor_low: np.ndarray
+    motor_high: np.ndarray
+    sensory_low: np.ndarray          # the clipping bounds, also the goal-sampling bounds
+    sensory_high: np.ndarray
+    spaces: dict[str, Space]
+    hierarchy: tuple[Module, ...]
+    # module number -> the modules it may delegate to for its input space, in the order
+    # tool choice reports them (2D: module 4 chooses between 3 = stick 1 and 6 = stick 2).
+    tool_choice: dict[int, tuple[int, ...]]
+    behaviour: BehaviourRule
+    # exploration measures: name -> (x index, y index) of the final position in s
+    exploration: dict[str, tuple[int, int]]
+    exploration_bounds: tuple[float, float, float, float]   # xmin, xmax, ymin, ymax
+    exploration_cells: int = 100
+    box_index: int | None = None          # index in s of the number of the box reached
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def sensory_dim(self) -> int:
+        return int(self.sensory_low.shape[0])
+
+    def module(self, number: int) -> Module:
+        for mod in self.hierarchy:
+            if mod.number == number:
+                return mod
+        raise KeyError(f"world {self.name!r} has no module {number}")
+
+    def space_bounds(self, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """(low, high) of the motor space (``"motor"``) or of a sensory space."""
+        if name == "motor":
+            return self.motor_low, self.motor_high
+        sp = self.spaces[name]
+        return sp.low, sp.high

@@ -1,0 +1,1 @@
+"""Running trials and the trial log they write."""

@@ -1,0 +1,132 @@
+"""The trial log: one ``.npz`` per trial, written atomically, read without pickle.
+
+Arrays (n = bootstrap + iterations, one row per episode):
+
+- ``m`` (n, motor_dim) float32, ``s`` (n, sensory_dim) float32: what was executed and seen;
+- ``babbling_module`` (n,) int16: the module that chose the goal (-1 for the bootstrap;
+  1-6 as in DESIGN.md; 1 for the flat conditions' single module);
+- ``interests`` (n, n_modules) float32: every module's interest after the iteration;
+- ``tool_iteration`` (k,) int32, ``tool_goal`` (k, d) float32, ``tool_choice`` (k,) int16:
+  each tool choice (2D: by module 4, between modules 3 and 6): the iteration, the goal in
+  the chooser's input space (S_object) and the module chosen;
+- ``meta``: a JSON string: version, env, condition, seed, iterations, bootstrap,
+  config, wall_time_s, n, complete.
+
+A file is complete when it loads, its meta says ``complete`` and every array has the
+length its meta announces; ``is_complete`` checks exactly that (resume relies on it).
+"""
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+ARRAYS = ("m", "s", "babbling_module", "interests", "tool_iteration", "tool_goal", "tool_choice")
+
+
+@dataclass
+class TrialLog:
+    m: np.ndarray
+    s: np.ndarray
+    babbling_module: np.ndarray
+    interests: np.ndarray
+    tool_iteration: np.ndarray
+    tool_goal: np.ndarray
+    tool_choice: np.ndarray
+    meta: dict = field(default_factory=dict)
+
+    @property
+    def n(self) -> int:
+        return int(self.m.shape[0])
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        return {name: getattr(self, name) for name in ARRAYS}
+
+    def save(self, path: str | os.PathLike) -> Path:
+        return save(self, path)
+
+
+def _normalise(log: TrialLog) -> dict[str, np.ndarray]:
+    out = {
+        "m": np.asarray(log.m, dtype=np.float32),
+        "s": np.asarray(log.s, dtype=np.float32),
+        "babbling_module": np.asarray(log.babbling_module, dtype=np.int16),
+        "interests": np.asarray(log.interests, dtype=np.float32),
+        "tool_iteration": np.asarray(log.tool_iteration, dtype=np.int32),
+        "tool_goal": np.asarray(log.tool_goal, dtype=np.float32),
+        "tool_choice": np.asarray(log.tool_choice, dtype=np.int16),
+    }
+    n = out["m"].shape[0]
+    for name in ("s", "babbling_module", "interests"):
+        if out[name].shape[0] != n:
+            raise ValueError(f"trial log: {name} has {out[name].shape[0]} rows, m has {n}")
+    k = out["tool_iteration"].shape[0]
+    for name in ("tool_goal", "tool_choice"):
+        if out[name].shape[0] != k:
+            raise ValueError(f"trial log: {name} has {out[name].shape[0]} rows, tool_iteration has {k}")
+    return out
+
+
+def save(log: TrialLog, path: str | os.PathLike) -> Path:
+    """Write atomically: a temporary file in the same folder, fsync, then rename.
+
+    The bytes depend only on the arrays and the meta (zip timestamps are fixed by numpy's
+    writer), so equal trials give equal files.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    arrays = _normalise(log)
+    meta = dict(log.meta)
+    meta["n"] = int(arrays["m"].shape[0])
+    meta["n_tool_choices"] = int(arrays["tool_iteration"].shape[0])
+    meta.setdefault("complete", True)
+    arrays["meta"] = np.array(json.dumps(meta, sort_keys=True))
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            np.savez_compressed(fh, **arrays)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path
+
+
+def load(path: str | os.PathLike) -> TrialLog:
+    """Read a trial file (no pickle). Raises ValueError naming the file if it is not a
+    complete trial log."""
+    path = Path(path)
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            missing = [name for name in (*ARRAYS, "meta") if name not in data.files]
+            if missing:
+                raise ValueError(f"{path}: not a trial log (missing {', '.join(missing)})")
+            arrays = {name: data[name] for name in ARRAYS}
+            meta = json.loads(str(data["meta"]))
+    except (OSError, zipfile.BadZipFile, EOFError, json.JSONDecodeError) as err:
+        raise ValueError(f"{path}: unreadable trial file ({err})") from err
+    log = TrialLog(**arrays, meta=meta)
+    if not meta.get("complete", False):
+        raise ValueError(f"{path}: trial log is marked incomplete")
+    if log.n != meta.get("n") or log.tool_iteration.shape[0] != meta.get("n_tool_choices"):
+        raise ValueError(f"{path}: trial log arrays do not have the lengths its meta announces")
+    expected = meta.get("bootstrap", 0) + meta.get("iterations", log.n)
+    if log.n != expected:
+        raise ValueError(f"{path}: {log.n} episodes, expected bootstrap + iterations = {expected}")
+    return log
+
+
+def is_complete(path: str | os.PathLike) -> bool:
+    try:
+        load(path)
+    except (ValueError, FileNotFoundError):
+        return False
+    return True
