@@ -1,0 +1,50 @@
+"""``hacob-mj bench``: speed measurements, one section per part of the project.
+
+Each section is a module ``hacob_mj.bench.<name>`` with ``add_arguments(parser)`` (optional)
+and ``run(args) -> dict``; it prints its own lines and returns its figures, which
+``--json`` writes to a file. Sections run one after the other on one core.
+"""
+from __future__ import annotations
+
+import importlib
+import json
+import os
+
+SECTIONS = ("world", "learner", "trial")
+
+
+def _load(name):
+    return importlib.import_module(f"hacob_mj.bench.{name}")
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("bench", help="measure speed: worlds, learner, a whole trial")
+    p.add_argument("sections", nargs="*", metavar="SECTION", help=f"which to run (default: all of {', '.join(SECTIONS)})")
+    p.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
+    for name in SECTIONS:
+        try:
+            module = _load(name)
+        except ModuleNotFoundError:
+            continue
+        if hasattr(module, "add_arguments"):
+            module.add_arguments(p)
+    p.set_defaults(func=main)
+
+
+def main(args) -> int:
+    # one core: BLAS threads would otherwise make the figures depend on the machine
+    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(var, "1")
+    results = {}
+    for name in args.sections or SECTIONS:
+        try:
+            module = _load(name)
+        except ModuleNotFoundError:
+            print(f"[{name}] not available in this build")
+            continue
+        print(f"== {name} ==")
+        results[name] = module.run(args)
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump(results, fh, indent=2)
+    return 0
