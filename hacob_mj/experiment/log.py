@@ -10,7 +10,12 @@ Arrays (n = bootstrap + iterations, one row per episode):
   each tool choice (2D: by module 4, between modules 3 and 6): the iteration, the goal in
   the chooser's input space (S_object) and the module chosen;
 - ``meta``: a JSON string: version, env, condition, seed, iterations, bootstrap,
-  config, wall_time_s, n, complete.
+  config, n, n_tool_choices, complete.
+
+The file is a pure function of (env, condition, seed, iterations, config): it holds no
+wall time, host or date, so reruns, resumed suites and any number of workers give the
+same bytes. How long a trial took goes beside it, in ``<name>.timing.json``
+(``save_timing``), and in a suite's manifest.
 
 A file is complete when it loads, its meta says ``complete`` and every array has the
 length its meta announces; ``is_complete`` checks exactly that (resume relies on it).
@@ -19,12 +24,13 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+
+from .atomic import write_atomic, write_json_atomic
 
 ARRAYS = ("m", "s", "babbling_module", "interests", "tool_iteration", "tool_goal", "tool_choice")
 
@@ -73,31 +79,26 @@ def _normalise(log: TrialLog) -> dict[str, np.ndarray]:
 
 
 def save(log: TrialLog, path: str | os.PathLike) -> Path:
-    """Write atomically: a temporary file in the same folder, fsync, then rename.
-
-    The bytes depend only on the arrays and the meta (zip timestamps are fixed by numpy's
+    """Write atomically (temp file + fsync + rename). The bytes depend only on the arrays and the meta (zip timestamps are fixed by numpy's
     writer), so equal trials give equal files.
     """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     arrays = _normalise(log)
     meta = dict(log.meta)
     meta["n"] = int(arrays["m"].shape[0])
     meta["n_tool_choices"] = int(arrays["tool_iteration"].shape[0])
     meta.setdefault("complete", True)
     arrays["meta"] = np.array(json.dumps(meta, sort_keys=True))
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            np.savez_compressed(fh, **arrays)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
+    return write_atomic(path, lambda fh: np.savez_compressed(fh, **arrays))
+
+
+def timing_path(path: str | os.PathLike) -> Path:
+    path = Path(path)
+    return path.with_name(path.stem + ".timing.json")
+
+
+def save_timing(path: str | os.PathLike, wall_time_s: float, **extra) -> Path:
+    """Record how long the trial at ``path`` took, beside it (not inside: see above)."""
+    return write_json_atomic(timing_path(path), {"wall_time_s": float(wall_time_s), **extra})
 
 
 def load(path: str | os.PathLike) -> TrialLog:
