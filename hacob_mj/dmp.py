@@ -58,27 +58,52 @@ def check_motor(m: np.ndarray, n_params: int = N_PARAMS) -> np.ndarray:
     return arr
 
 
+def _step_by_step(goal: np.ndarray, forcing: np.ndarray) -> np.ndarray:
+    """Integrate the transformation system (DESIGN.md section 3) for the 50 steps.
+
+    ``goal`` (n, d), ``forcing`` (50, n, d): returns y (50, n, d).
+    """
+    y = np.zeros_like(goal)
+    dy = np.zeros_like(goal)
+    out = np.empty((N_STEPS, *goal.shape))
+    for t in range(N_STEPS):
+        ddy = ALPHA_Y * (BETA_Y * (goal - y) - dy) + forcing[t]
+        dy += ddy * DT
+        y += dy * DT
+        out[t] = y
+    return out
+
+
+def _response_matrix() -> np.ndarray:
+    """(50, 1 + N_BFS): y_t as a linear function of (goal, goal*w_0, ..., goal*w_{B-1}).
+
+    The system is linear in the goal and in the forcing term, and the forcing term is
+    goal * (psi_t . w) * x_t, so y_t = R_t . (goal, goal*w): one matrix product per
+    batch instead of 50 Python-level steps. Built by integrating unit inputs.
+    """
+    forcing = np.zeros((N_STEPS, 1 + N_BFS, 1))
+    for b in range(N_BFS):                                  # unit goal*w_b, zero goal
+        forcing[:, 1 + b, 0] = PHASE * PSI_NORM[:, b]
+    goal = np.array([[1.0]] + [[0.0]] * N_BFS)                # unit goal, no forcing
+    return _step_by_step(goal, forcing)[:, :, 0]
+
+
+RESPONSE = _response_matrix()
+
+
 def rollout(m: np.ndarray, n_dmps: int = N_DMPS) -> np.ndarray:
     """Trajectory of the DMPs driven by motor parameters ``m``, before clipping.
 
     ``m``: (3 n_dmps,) or (n, 3 n_dmps), clipped to [-1, 1]; ``m[:2 n_dmps]`` are the basis
     weights dimension-major (w[d, b] = 500 m[2d + b]), ``m[2 n_dmps:]`` the goals.
-    Returns (50, n_dmps), or (n, 50, n_dmps) for a batch.
+    Returns (50, n_dmps), or (n, 50, n_dmps) for a batch. Equal to the step-by-step
+    integration up to rounding (tests check 1e-9).
     """
     single = np.ndim(m) == 1
     params = np.clip(check_motor(m, n_dmps * (N_BFS + 1)), -1.0, 1.0)
     n = params.shape[0]
     w = WEIGHT_SCALE * params[:, : n_dmps * N_BFS].reshape(n, n_dmps, N_BFS)
     goal = params[:, n_dmps * N_BFS :]
-    # forcing term f_t = x_t (goal - y0) (psi_t . w) / sum psi_t, with y0 = 0
-    forcing = PHASE[:, None, None] * goal[None] * np.einsum("tb,ndb->tnd", PSI_NORM, w)
-    y = np.zeros((n, n_dmps))
-    dy = np.zeros((n, n_dmps))
-    out = np.empty((N_STEPS, n, n_dmps))
-    for t in range(N_STEPS):
-        ddy = ALPHA_Y * (BETA_Y * (goal - y) - dy) + forcing[t]
-        dy += ddy * DT
-        y += dy * DT
-        out[t] = y
-    out = out.transpose(1, 0, 2)
+    inputs = np.concatenate([goal[:, :, None], goal[:, :, None] * w], axis=2)  # (n, d, 1+B)
+    out = np.einsum("tk,ndk->ntd", RESPONSE, inputs)
     return out[0] if single else out

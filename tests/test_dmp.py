@@ -28,7 +28,7 @@ def test_rollout_matches_step_by_step_reference():
     rng = np.random.default_rng(1)
     for _ in range(5):
         m = rng.uniform(-1, 1, 12)
-        np.testing.assert_allclose(dmp.rollout(m), reference_rollout(m), rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(dmp.rollout(m), reference_rollout(m), rtol=0, atol=1e-9)
 
 
 def test_rollout_batch_equals_single():

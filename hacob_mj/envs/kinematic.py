@@ -36,6 +36,10 @@ def simulate(traj: np.ndarray) -> dict[str, np.ndarray]:
 
     Returns per-step arrays: hand (n, 50, 2), gripper (n, 50), magnets (n, 50, 2, 2)
     [step, stick, xy], and the final ball position (n, 2).
+
+    Nothing but the arm moves before the first grasp, and a first grasp can only happen
+    at a closing step near a handle at rest; so the step-by-step rules run only for the
+    episodes that have such a step, from the first one on (most random episodes have none).
     """
     n = traj.shape[0]
     hand, hand_angle = arm_kinematics(traj[:, :, :3])
@@ -44,16 +48,34 @@ def simulate(traj: np.ndarray) -> dict[str, np.ndarray]:
     closing = (prev_grip == 1.0) & (grip == -1.0)
     changed = grip != prev_grip
 
+    rest_handle = np.array([[s[1], s[2]] for s in P.STICKS])
+    rest_magnet = np.array([P.rest_magnet(i) for i in range(len(P.STICKS))])
+    magnets = np.broadcast_to(rest_magnet, (n, N_STEPS, 2, 2)).copy()
+    ball = np.tile(np.asarray(P.BALL_REST, dtype=float), (n, 1))
+
+    near_rest = np.linalg.norm(hand[:, :, None, :] - rest_handle, axis=3) <= P.GRASP_RADIUS
+    can_grasp = (closing[:, :, None] & near_rest).any(axis=2)          # (n, 50)
+    active = np.flatnonzero(can_grasp.any(axis=1))
+    if active.size:
+        t0 = int(can_grasp[active].any(axis=0).argmax())
+        mags, ball[active] = _step_rules(hand[active], hand_angle[active], closing[active],
+                                         changed[active], t0)
+        magnets[active, t0:] = mags
+    return {"hand": hand, "gripper": grip, "magnets": magnets, "ball": ball}
+
+
+def _step_rules(hand, hand_angle, closing, changed, t0):
+    """The per-step rules from step t0 on (everything is at rest before t0)."""
+    n = hand.shape[0]
     lengths = np.array([s[0] for s in P.STICKS])
     handle = np.tile(np.array([[s[1], s[2]] for s in P.STICKS]), (n, 1, 1))   # (n, 2, 2)
     angle = np.tile(np.array([s[3] for s in P.STICKS]), (n, 1))              # (n, 2)
     held = np.zeros((n, 2), dtype=bool)
     ball = np.tile(np.asarray(P.BALL_REST, dtype=float), (n, 1))
     caught_by = np.full(n, -1)
-    magnets = np.empty((n, N_STEPS, 2, 2))
+    magnets = np.empty((n, N_STEPS - t0, 2, 2))
     rows = np.arange(n)
-
-    for t in range(N_STEPS):
+    for t in range(t0, N_STEPS):
         h = hand[:, t]
         # release first: a held stick is let go at the first change of the gripper state
         held &= ~changed[:, t, None]
@@ -63,7 +85,7 @@ def simulate(traj: np.ndarray) -> dict[str, np.ndarray]:
         angle = np.where(held, hand_angle[:, t, None], angle)
         rad = np.pi * angle
         mag = handle + lengths[None, :, None] * np.stack([np.cos(rad), np.sin(rad)], -1)
-        magnets[:, t] = mag
+        magnets[:, t - t0] = mag
         free = caught_by < 0
         if free.any():
             d = np.linalg.norm(mag - ball[:, None, :], axis=2) <= P.MAGNET_RADIUS
@@ -72,7 +94,7 @@ def simulate(traj: np.ndarray) -> dict[str, np.ndarray]:
             caught_by = np.where(newly, np.where(d[:, 0], 0, 1), caught_by)
         on = caught_by >= 0
         ball = np.where(on[:, None], mag[rows, np.maximum(caught_by, 0)], ball)
-    return {"hand": hand, "gripper": grip, "magnets": magnets, "ball": ball}
+    return magnets, ball
 
 
 def outcome(hand, gripper, magnets, ball) -> np.ndarray:
