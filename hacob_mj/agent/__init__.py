@@ -1,0 +1,5 @@
+"""The HACOB learner (DESIGN.md section 5): conditions, models, architectures."""
+from .architecture import Learner, Plan
+from .conditions import CONDITIONS, Condition, make_condition, with_overrides
+
+__all__ = ["CONDITIONS", "Condition", "Learner", "Plan", "make_condition", "with_overrides"]

@@ -1,0 +1,152 @@
+"""The learner: flat or hierarchical goal babbling over a world's modules (DESIGN.md 5).
+
+The hierarchy comes from ``world.spec.hierarchy``: module i's input space is produced by
+its children (the modules whose output it is), down to the motor module. A module with
+several children (``spec.tool_choice``) chooses among them: the more competent tool, or
+by curiosity. Nothing here depends on the 2D world: other spaces and dimensions reuse it.
+
+One iteration is ``plan`` (choose a module and a goal, infer down the chain to m),
+the world's episode, then ``learn`` (the chain and the babbling module's ancestors store
+what was observed; only the babbling module scores its goal).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..envs.spec import Module, WorldSpec
+from . import choice
+from .conditions import Condition
+from .modules import MOTOR, LearningModule, build_module
+
+FLAT = Module(1, "flat", MOTOR, "sensory")
+
+
+@dataclass
+class Plan:
+    """What one iteration chose, before its episode."""
+
+    m: np.ndarray
+    babbling: int                      # position of the babbling module, -1: bootstrap
+    goal: np.ndarray | None            # in the babbling module's output space
+    learners: tuple[int, ...]          # positions of the modules that learn the episode
+    tools: tuple = ()                  # (chooser position, goal in its input space, chosen position)
+
+
+class Learner:
+    def __init__(self, spec: WorldSpec, condition: Condition):
+        self.spec = spec
+        self.condition = condition
+        if condition.architecture == "flat":
+            sl = slice(0, spec.sensory_dim)
+            self.modules = [build_module(spec, FLAT, sl, spec.sensory_low, spec.sensory_high, condition)]
+        else:
+            self.modules = [build_module(spec, mod, spec.spaces[mod.output].slice,
+                                         *spec.space_bounds(mod.output), condition)
+                            for mod in spec.hierarchy]
+        self._link()
+        self.numbers = np.array([mod.number for mod in self.modules], dtype=np.int16)
+        self._all = tuple(range(len(self.modules)))
+
+    def _link(self) -> None:
+        mods = self.modules
+        pos = {mod.number: i for i, mod in enumerate(mods)}
+        names = {mod.spec.output for mod in mods}
+        for i, mod in enumerate(mods):
+            if mod.is_motor:
+                continue
+            if mod.spec.input not in names:
+                raise ValueError(f"module {mod.number}: no module produces its input {mod.spec.input!r}")
+            kids = [j for j, other in enumerate(mods) if other.spec.output == mod.spec.input]
+            if len(kids) > 1:
+                order = self.spec.tool_choice.get(mod.number)
+                if order is None or sorted(order) != sorted(mods[j].number for j in kids):
+                    raise ValueError(f"module {mod.number}: several modules produce {mod.spec.input!r}; "
+                                     f"world spec tool_choice must list them")
+                kids = [pos[n] for n in order]
+            mod.children = tuple(kids)
+        for i, mod in enumerate(mods):
+            mod.parents = tuple(j for j, other in enumerate(mods) if not other.is_motor
+                                and other.spec.input == mod.spec.output)
+        for i, mod in enumerate(mods):
+            seen, todo = set(), list(mod.parents)
+            while todo:
+                j = todo.pop()
+                if j not in seen:
+                    seen.add(j)
+                    todo.extend(mods[j].parents)
+            mod.ancestors = frozenset(seen)
+        if not any(mod.is_motor for mod in mods):
+            raise ValueError("the hierarchy has no module driven by the motor space")
+
+    # -- state -------------------------------------------------------------------------------
+
+    @property
+    def n_modules(self) -> int:
+        return len(self.modules)
+
+    def interests(self) -> np.ndarray:
+        return np.array([mod.interest.interest for mod in self.modules])
+
+    # -- one iteration -----------------------------------------------------------------------
+
+    def random_motor(self, rng: np.random.Generator) -> np.ndarray:
+        return rng.uniform(self.spec.motor_low, self.spec.motor_high)
+
+    def plan_bootstrap(self, rng: np.random.Generator) -> Plan:
+        """Random motor babbling; every module learns the episode."""
+        return Plan(self.random_motor(rng), -1, None, self._all)
+
+    def choose_module(self, rng: np.random.Generator) -> int:
+        c = self.condition
+        n = len(self.modules)
+        if n == 1:
+            return 0
+        if c.model_babbling == "random":
+            return int(rng.integers(n))
+        weights = self.interests()
+        if c.model_babbling == "proportional":
+            return choice.proportional(weights, c.epsilon, rng)
+        return choice.greedy(weights, c.epsilon, c.tie_rule, rng)
+
+    def choose_child(self, mod: LearningModule, goal: np.ndarray, rng: np.random.Generator) -> int:
+        """Which of the children reaches ``goal`` (an input of ``mod``): DESIGN.md 5."""
+        kids = mod.children
+        c = self.condition
+        if c.tool_choice == "competence":
+            d = [self.modules[j].sm.nearest_sqdist(goal) for j in kids]
+            return kids[choice.closest(d, c.tie_rule, rng)]
+        if rng.random() < c.ctc_uniform_probability:
+            return kids[int(rng.integers(len(kids)))]
+        weights = np.array([self.modules[j].interest.interest for j in kids])
+        return kids[choice.proportional(weights, c.ctc_epsilon, rng)]
+
+    def plan(self, rng: np.random.Generator) -> Plan:
+        if self.condition.motor_babbling:
+            return Plan(self.random_motor(rng), 0, None, ())
+        k = self.choose_module(rng)
+        mod = self.modules[k]
+        goal = mod.interest.sample(rng)
+        chain, tools, x = [k], [], goal
+        while True:
+            x_in = mod.sm.inverse(x, rng)
+            if mod.is_motor:
+                break
+            if len(mod.children) == 1:
+                j = mod.children[0]
+            else:
+                j = self.choose_child(mod, x_in, rng)
+                tools.append((chain[-1], x_in, j))
+            chain.append(j)
+            mod, x = self.modules[j], x_in
+        learners = tuple(sorted(set(chain) | self.modules[k].ancestors))
+        return Plan(x_in, k, goal, learners, tuple(tools))
+
+    def learn(self, plan: Plan, m: np.ndarray, s: np.ndarray) -> None:
+        for j in plan.learners:
+            mod = self.modules[j]
+            mod.sm.add(*mod.observed(m, s))
+        if plan.goal is not None:
+            mod = self.modules[plan.babbling]
+            mod.interest.update(plan.goal, s[mod.out_slice])

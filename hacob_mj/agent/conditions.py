@@ -1,0 +1,145 @@
+"""The six learning conditions of the paper as named, overridable configurations.
+
+Every choice and every constant of DESIGN.md section 5 is a field of ``Condition`` with
+DESIGN's value as its default, so that a suite can vary one of them (the reproduction
+study measures how sensitive the results are to each) without touching the learner.
+``make_condition(name, overrides)`` is the only way in from files: it validates what a
+TOML suite gives it and says exactly which key or value is wrong.
+"""
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+ARCHITECTURES = ("flat", "hierarchical")
+MODEL_BABBLING = ("random", "proportional", "greedy")
+TOOL_CHOICES = ("competence", "curiosity")
+TIE_RULES = ("random", "first")
+
+
+@dataclass(frozen=True)
+class Condition:
+    """One learning condition. Field docs say what each choice or constant controls."""
+
+    name: str
+    # "flat": one module, motor -> whole sensory vector; "hierarchical": the world's hierarchy
+    architecture: str = "hierarchical"
+    # flat only: True = random motor parameters every iteration (F-RmB), no goals
+    motor_babbling: bool = False
+    # which module picks the goal: uniform, epsilon + proportional to interest, epsilon + greedy
+    model_babbling: str = "proportional"
+    # a module with several children (2D: module 4 between 3 and 6): "competence" = the one
+    # whose stored outputs come nearest to the goal; "curiosity" = by interest (CTC)
+    tool_choice: str = "competence"
+    # exploration noise of the motor module: sigma = noise_ratio * (high - low) per dimension
+    noise_ratio: float = 0.01
+    # interest: mean competence of the k stored goals nearest to the new goal
+    k: int = 20
+    # with k or fewer stored goals: mean competence of the last competence_window goals
+    competence_window: int = 200
+    # module interest I <- I + (i - I) / interest_rate
+    interest_rate: int = 200
+    # model babbling: probability of a uniform choice of module (proportional and greedy)
+    epsilon: float = 0.1
+    # curiosity-driven tool choice: probability of a uniform choice of tool ...
+    ctc_uniform_probability: float = 0.1
+    # ... otherwise an epsilon-proportional choice by interest with this epsilon
+    ctc_epsilon: float = 0.1
+    # random motor babbling iterations before the condition starts (every module learns)
+    bootstrap: int = 100
+    # competence c = -max(distance, competence_floor) / diagonal
+    competence_floor: float = 0.1
+    # exact ties (nearest neighbours, greedy argmax, tool comparison): "random" = uniform
+    # with the trial's generator (DESIGN.md), "first" = the first stored / listed
+    tie_rule: str = "random"
+
+    def __post_init__(self):
+        _validate(self)
+
+
+_FIELDS = {f.name: f for f in dataclasses.fields(Condition)}
+
+
+def _check_type(key: str, value, kind):
+    if kind is bool:
+        if not isinstance(value, bool):
+            raise ValueError(f"condition field {key!r} must be true or false; got {value!r}")
+        return value
+    if kind is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ValueError(f"condition field {key!r} must be an integer; got {value!r}")
+        return value
+    if kind is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ValueError(f"condition field {key!r} must be a number; got {value!r}")
+        return float(value)
+    if not isinstance(value, str):
+        raise ValueError(f"condition field {key!r} must be a string; got {value!r}")
+    return value
+
+
+def _validate(c: Condition) -> None:
+    types = {"bool": bool, "int": int, "float": float, "str": str}
+    for key, f in _FIELDS.items():
+        kind = types[f.type] if isinstance(f.type, str) else f.type
+        value = _check_type(key, getattr(c, key), kind)
+        if value is not getattr(c, key):
+            object.__setattr__(c, key, value)   # int given for a float field
+
+    def choice(key, allowed):
+        if getattr(c, key) not in allowed:
+            raise ValueError(f"condition field {key!r} must be one of {', '.join(allowed)}; "
+                             f"got {getattr(c, key)!r}")
+
+    choice("architecture", ARCHITECTURES)
+    choice("model_babbling", MODEL_BABBLING)
+    choice("tool_choice", TOOL_CHOICES)
+    choice("tie_rule", TIE_RULES)
+    if c.motor_babbling and c.architecture != "flat":
+        raise ValueError("condition field 'motor_babbling' = true needs architecture 'flat'")
+    for key in ("epsilon", "ctc_uniform_probability", "ctc_epsilon"):
+        if not 0.0 <= getattr(c, key) <= 1.0:
+            raise ValueError(f"condition field {key!r} is a probability in [0, 1]; got {getattr(c, key)!r}")
+    for key in ("k", "competence_window", "interest_rate"):
+        if getattr(c, key) < 1:
+            raise ValueError(f"condition field {key!r} must be at least 1; got {getattr(c, key)!r}")
+    if c.bootstrap < 0:
+        raise ValueError(f"condition field 'bootstrap' must be >= 0; got {c.bootstrap!r}")
+    for key in ("noise_ratio", "competence_floor"):
+        value = getattr(c, key)
+        if not (value >= 0.0 and value != float("inf")):
+            raise ValueError(f"condition field {key!r} must be finite and >= 0; got {value!r}")
+
+
+def with_overrides(base: Condition, overrides: dict | None) -> Condition:
+    """``base`` with some fields replaced; ValueError names an unknown or bad key/value."""
+    if not overrides:
+        return base
+    if not isinstance(overrides, dict):
+        raise ValueError(f"condition overrides must be a table (dict); got {type(overrides).__name__}")
+    for key in overrides:
+        if key not in _FIELDS:
+            raise ValueError(f"unknown condition field {key!r}; fields: "
+                             f"{', '.join(k for k in _FIELDS if k != 'name')}")
+        if key == "name":
+            raise ValueError("condition field 'name' cannot be overridden (it names the base condition)")
+    return dataclasses.replace(base, **overrides)
+
+
+CONDITIONS: dict[str, Condition] = {
+    c.name: c for c in (
+        Condition("F-RmB", architecture="flat", motor_babbling=True, model_babbling="random"),
+        Condition("F-RGB", architecture="flat", model_babbling="random"),
+        Condition("H-RMB", model_babbling="random"),
+        Condition("H-P-AMB", model_babbling="proportional"),
+        Condition("H-GR-AMB", model_babbling="greedy"),
+        Condition("H-P-AMB-CTC", model_babbling="proportional", tool_choice="curiosity"),
+    )
+}
+
+
+def make_condition(name: str, overrides: dict | None = None) -> Condition:
+    """The named condition of the paper, with ``overrides`` (e.g. from a TOML suite)."""
+    if name not in CONDITIONS:
+        raise KeyError(f"unknown condition {name!r}; known conditions: {', '.join(CONDITIONS)}")
+    return with_overrides(CONDITIONS[name], overrides)

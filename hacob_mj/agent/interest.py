@@ -1,0 +1,65 @@
+"""The interest model of one module (DESIGN.md section 5): goals, competence, progress.
+
+Goals are drawn uniformly in the module's output bounds. The interest of a goal is how
+much its competence differs from what was expected there (the mean competence of the
+k nearest earlier goals); the module's interest follows it with rate 1 / interest_rate.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .nn_index import ExactIndex
+
+
+class InterestModel:
+    def __init__(self, low, high, k: int = 20, window: int = 200, rate: int = 200,
+                 floor: float = 0.1):
+        self.low = np.asarray(low, dtype=float)
+        self.high = np.asarray(high, dtype=float)
+        self.dim = int(self.low.shape[0])
+        self.diagonal = float(np.linalg.norm(self.high - self.low))
+        if not self.diagonal > 0:
+            raise ValueError("interest model: the goal space has zero extent")
+        self.k, self.window, self.rate, self.floor = int(k), int(window), int(rate), float(floor)
+        self.interest = 0.0
+        self._goals = ExactIndex(self.dim)
+        self._c = np.empty(1024)
+
+    def __len__(self) -> int:
+        return len(self._goals)
+
+    @property
+    def competences(self) -> np.ndarray:
+        return self._c[: len(self)]
+
+    def sample(self, rng: np.random.Generator) -> np.ndarray:
+        return rng.uniform(self.low, self.high)
+
+    def competence(self, goal, reached) -> float:
+        """c = -max(|goal - reached|, floor) / diagonal of the goal bounds."""
+        d = float(np.sqrt(np.sum((np.asarray(goal, float) - np.asarray(reached, float)) ** 2)))
+        return -max(d, self.floor) / self.diagonal
+
+    def expected(self, goal) -> float:
+        """Mean competence of the k stored goals nearest to ``goal``; with k or fewer
+        stored, of the last ``window`` ones; 0 with none."""
+        n = len(self)
+        if n > self.k:
+            return float(np.mean(self._c[self._goals.knn(goal, self.k)]))
+        if n == 0:
+            return 0.0
+        return float(np.mean(self._c[max(0, n - self.window): n]))
+
+    def update(self, goal, reached) -> tuple[float, float]:
+        """Score a goal: returns (competence, interest of the goal); updates the module
+        interest, then stores the goal."""
+        goal = np.asarray(goal, dtype=float)
+        c = self.competence(goal, reached)
+        i = abs(c - self.expected(goal))
+        self.interest += (i - self.interest) / self.rate
+        n = len(self)
+        if n == self._c.shape[0]:
+            self._c = np.concatenate([self._c, np.empty(n)])
+        self._goals.add(goal)
+        self._c[n] = c
+        return c, i

@@ -1,0 +1,51 @@
+"""One learning module bound to a world: where its input and output live in (m, s), its
+sensorimotor model and its interest model."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..envs.spec import Module, WorldSpec
+from .conditions import Condition
+from .interest import InterestModel
+from .sensorimotor import SensorimotorModel
+
+MOTOR = "motor"
+
+
+@dataclass
+class LearningModule:
+    spec: Module
+    in_slice: slice | None            # None: the input is the motor vector m
+    out_slice: slice
+    sm: SensorimotorModel
+    interest: InterestModel
+    children: tuple[int, ...] = ()    # positions of the modules that produce our input
+    parents: tuple[int, ...] = ()     # positions of the modules whose input is our output
+    ancestors: frozenset = field(default_factory=frozenset)
+
+    @property
+    def number(self) -> int:
+        return self.spec.number
+
+    @property
+    def is_motor(self) -> bool:
+        return self.in_slice is None
+
+    def observed(self, m: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(input, output) actually observed in an episode."""
+        x = m if self.in_slice is None else s[self.in_slice]
+        return x, s[self.out_slice]
+
+
+def build_module(spec: WorldSpec, mod: Module, out_slice: slice, out_low, out_high,
+                 condition: Condition) -> LearningModule:
+    in_low, in_high = spec.space_bounds(mod.input)
+    in_slice = None if mod.input == MOTOR else spec.spaces[mod.input].slice
+    # only the bottom (motor) module explores: sigma = noise_ratio * range
+    sigma = condition.noise_ratio * (np.asarray(in_high) - np.asarray(in_low)) if in_slice is None else None
+    sm = SensorimotorModel(in_low, in_high, out_slice.stop - out_slice.start, sigma, condition.tie_rule)
+    interest = InterestModel(out_low, out_high, condition.k, condition.competence_window,
+                             condition.interest_rate, condition.competence_floor)
+    return LearningModule(mod, in_slice, out_slice, sm, interest)

@@ -1,0 +1,41 @@
+"""``hacob-mj trial``: run one trial and write its file (+ timing sidecar)."""
+from __future__ import annotations
+
+import tomllib
+
+
+def parse_set(items: list[str] | None) -> dict:
+    """``key=value`` pairs; values read as TOML (``0.05``, ``20``, ``true``), else as text."""
+    out = {}
+    for item in items or ():
+        key, sep, value = item.partition("=")
+        key = key.strip()
+        if not sep or not key:
+            raise ValueError(f"--set expects key=value; got {item!r}")
+        try:
+            out[key] = tomllib.loads(f"v = {value.strip()}")["v"]
+        except tomllib.TOMLDecodeError:
+            out[key] = value.strip()
+    return out
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("trial", help="run one trial (bootstrap + iterations) to an .npz file")
+    p.add_argument("--env", default="planar_tools", help="world name (default: planar_tools)")
+    p.add_argument("--condition", required=True, help="F-RmB, F-RGB, H-RMB, H-P-AMB, H-GR-AMB or H-P-AMB-CTC")
+    p.add_argument("--iterations", type=int, default=100000, help="iterations after the bootstrap (default 100000)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--out", required=True, help="the .npz to write (a .timing.json goes beside it)")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="override a condition field, e.g. --set tie_rule=first (repeatable)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=main)
+
+
+def main(args) -> int:
+    from ..experiment.trial import run_trial
+    trial = run_trial(args.env, args.condition, args.iterations, args.seed,
+                      overrides=parse_set(args.set), progress=not args.no_progress)
+    path = trial.save(args.out)
+    print(f"{path}: {trial.log.n} episodes in {trial.wall_time_s:.1f} s")
+    return 0
