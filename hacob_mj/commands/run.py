@@ -1,0 +1,90 @@
+"""``hacob-mj run SUITE``: every (condition, seed) trial of a suite, in parallel, resumable,
+then the suite's report (``hacob-mj analyze``).
+
+Rerunning the same command skips the trials already complete and reruns the missing or
+broken ones; the results are the same bytes whether the suite ran in one go or in pieces,
+with any number of workers.
+"""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("run", help="run a suite's trials in parallel (resumable), then its report",
+                       description=__doc__.split("\n\n")[0])
+    p.add_argument("suite", metavar="SUITE",
+                   help="a suite name (see `hacob-mj list`) or the path of a suite .toml file")
+    p.add_argument("--trials", type=int, metavar="N",
+                   help="trials per condition instead of the suite's (seeds 0..N-1)")
+    p.add_argument("--iterations", type=int, metavar="N", help="iterations per trial instead of the suite's")
+    p.add_argument("--workers", type=int, metavar="N",
+                   help="parallel trials (default: every core here; with Ray: as many as the cluster takes)")
+    p.add_argument("--out", metavar="DIR", help="output folder (default: runs/SUITE)")
+    p.add_argument("--executor", choices=("process", "ray"), default="process",
+                   help="local worker processes (default) or Ray tasks")
+    p.add_argument("--address", metavar="ADDR",
+                   help="with --executor ray: the cluster to join ('auto', or host:port); default: a local Ray")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace complete trial files that belong to another plan (other iterations, parameters)")
+    p.add_argument("--no-report", action="store_true", help="do not write the report at the end")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=main)
+
+
+def _report(out: Path) -> int:
+    try:
+        from ..analysis.report import analyze
+    except ImportError as err:
+        print(f"report: not available in this build ({err})", file=sys.stderr)
+        return 1
+    try:
+        analyze(out)
+    except (ValueError, KeyError, FileNotFoundError) as err:
+        print(f"report: error: {err}", file=sys.stderr)
+        return 1
+    print(f"report: {out / 'report.md'}")
+    return 0
+
+
+def main(args) -> int:
+    from ..experiment.suite import available_cores, run_suite
+    from ..registry import load_suite
+
+    if args.address and args.executor != "ray":
+        raise ValueError("--address is for --executor ray")
+    suite = load_suite(args.suite)
+    if args.trials is not None:
+        suite = suite.with_trials(args.trials)
+    if args.iterations is not None:
+        suite = suite.with_iterations(args.iterations)
+    out = Path(args.out) if args.out else Path("runs") / suite.name
+    workers = args.workers
+    if workers is None and args.executor == "process":
+        workers = available_cores()
+    where = f"{workers} worker process(es)" if args.executor == "process" else \
+        f"Ray ({args.address or 'local'}{f', {workers} at a time' if workers else ''})"
+    n = len(suite.conditions) * len(suite.seeds)
+    print(f"{suite.name}: {len(suite.conditions)} conditions x {len(suite.seeds)} trials x "
+          f"{suite.iterations} iterations on {suite.world} = {n} trials -> {out} ({where})",
+          file=sys.stderr)
+    try:
+        outcome = run_suite(suite, out, workers=workers, executor=args.executor,
+                            address=args.address, progress=not args.no_progress,
+                            overwrite=args.overwrite)
+    except KeyboardInterrupt:
+        print(f"interrupted: rerun the same command to resume ({out})", file=sys.stderr)
+        return 130
+    print(f"{outcome.planned} trials: {outcome.done} run, {outcome.reused} already complete, "
+          f"{len(outcome.failed)} failed, in {outcome.wall_time_s:.1f} s; manifest {outcome.manifest}",
+          file=sys.stderr)
+    for task, result in outcome.failed:
+        print(f"  failed: {task.relpath}: {result['error']}", file=sys.stderr)
+    if outcome.failed:
+        print("rerun the same command to retry the failed trials (tracebacks in the manifest)",
+              file=sys.stderr)
+    status = 0 if outcome.ok else 1
+    if not args.no_report and outcome.done + outcome.reused > 0:
+        status = max(status, _report(outcome.out_dir))
+    return status

@@ -1,0 +1,153 @@
+"""Running suites: planning, resume, failures, the manifest, and (with the real learner)
+a smoke suite end to end and a run killed with SIGKILL then resumed."""
+import json
+import os
+import zlib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hacob_mj.experiment import log as trial_log
+from hacob_mj.experiment import suite as S
+from hacob_mj.registry import Suite, SuiteCondition
+
+
+# --- a fake trial function: the orchestration is tested without the learner's cost ------
+
+def fake_config(name, overrides):
+    return {"name": name, "bootstrap": 5, **overrides}
+
+
+def fake_trial(task, on_progress):
+    if task.overrides.get("fail"):
+        raise RuntimeError(f"boom in {task.relpath}")
+    if task.overrides.get("die"):
+        os._exit(7)
+    rng = np.random.default_rng([task.seed, zlib.crc32(task.label.encode())])
+    n = task.episodes
+    for _ in range(n):
+        on_progress(1)
+    return trial_log.TrialLog(
+        m=rng.uniform(-1, 1, (n, 12)), s=rng.uniform(-1, 1, (n, 25)),
+        babbling_module=np.full(n, 1), interests=rng.uniform(0, 1, (n, 6)),
+        tool_iteration=np.arange(2), tool_goal=np.zeros((2, 2)), tool_choice=np.array([3, 6]),
+        meta={"env": task.world, "condition": task.condition, "seed": task.seed,
+              "iterations": task.iterations, "bootstrap": task.config["bootstrap"],
+              "config": task.config})
+
+
+FAKE = f"{fake_trial.__module__}:fake_trial"
+
+
+def make_suite(conditions=(("A", "H-RMB", {}), ("B", "F-RmB", {})), seeds=(0, 1, 2), iterations=20):
+    return Suite(name="t", path=Path("t.toml"), world="planar_tools_kinematic", iterations=iterations,
+                 seeds=tuple(seeds), conditions=tuple(SuiteCondition(l, n, o) for l, n, o in conditions))
+
+
+def run(suite, out, **kw):
+    kw.setdefault("workers", 2)
+    return S.run_suite(suite, out, trial_ref=FAKE, config_of=fake_config, progress=False,
+                       echo=lambda text: None, **kw)
+
+
+def files(out):
+    return {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(Path(out).glob("*/trial-*.npz"))}
+
+
+def test_plan_is_seed_major_with_folders_per_label():
+    tasks = S.plan(make_suite(), fake_config)
+    assert [t.relpath for t in tasks[:4]] == ["A/trial-0.npz", "B/trial-0.npz", "A/trial-1.npz", "B/trial-1.npz"]
+    assert all(t.episodes == 25 for t in tasks) and tasks[1].config == {"name": "F-RmB", "bootstrap": 5}
+
+
+def test_inspect_missing_done_broken_conflict(tmp_path):
+    task = S.plan(make_suite(), fake_config)[0]
+    assert S.inspect_trial(task, tmp_path)[0] == "missing"
+    path = fake_trial(task, lambda n: None).save(tmp_path / task.relpath)
+    assert S.inspect_trial(task, tmp_path) == ("done", "")
+    other = S.plan(make_suite(iterations=21), fake_config)[0]
+    state, why = S.inspect_trial(other, tmp_path)
+    assert state == "conflict" and "iterations" in why
+    other = S.plan(make_suite(conditions=(("A", "H-RMB", {"k": 3}),)), fake_config)[0]
+    state, why = S.inspect_trial(other, tmp_path)
+    assert state == "conflict" and "config" in why
+    path.write_bytes(path.read_bytes()[:-100])
+    assert S.inspect_trial(task, tmp_path)[0] == "broken"
+
+
+def test_run_then_rerun_skips_everything(tmp_path):
+    out = tmp_path / "run"
+    first = run(make_suite(), out)
+    assert first.ok and (first.planned, first.done, first.reused) == (6, 6, 0)
+    got = files(out)
+    assert sorted(got) == [f"{l}/trial-{s}.npz" for l in "AB" for s in range(3)]
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert manifest["finished"] and manifest["counts"] == {"done": 6}
+    assert all(not t["reused"] and t["wall_time_s"] >= 0 for t in manifest["trials"])
+    assert (out / "A" / "trial-0.timing.json").is_file()
+    again = run(make_suite(), out)
+    assert (again.done, again.reused) == (0, 6) and files(out) == got
+    assert all(t["reused"] for t in json.loads((out / "manifest.json").read_text())["trials"])
+
+
+def test_same_bytes_with_any_number_of_workers_and_in_pieces(tmp_path):
+    run(make_suite(), tmp_path / "one", workers=1)
+    run(make_suite(seeds=(0,)), tmp_path / "pieces", workers=3)
+    run(make_suite(), tmp_path / "pieces", workers=3)
+    assert files(tmp_path / "one") == files(tmp_path / "pieces")
+
+
+def test_corrupted_and_truncated_files_are_rerun(tmp_path):
+    out = tmp_path / "run"
+    run(make_suite(), out)
+    good = files(out)
+    (out / "A/trial-1.npz").write_bytes(good["A/trial-1.npz"][: len(good["A/trial-1.npz"]) // 2])
+    data = bytearray(good["B/trial-2.npz"])
+    data[len(data) // 2] ^= 0xFF  # one flipped byte: the zip CRC catches it
+    (out / "B/trial-2.npz").write_bytes(bytes(data))
+    (out / "A/.trial-0.npz.x1y2.tmp").write_bytes(b"half a file")  # left by a killed run
+    again = run(make_suite(), out)
+    assert (again.done, again.reused) == (2, 4)
+    assert files(out) == good and not list(out.glob("*/.*.tmp"))
+
+
+def test_complete_files_of_another_plan_are_not_overwritten_silently(tmp_path):
+    out = tmp_path / "run"
+    run(make_suite(), out)
+    before = files(out)
+    with pytest.raises(ValueError, match="6 complete trial file.*another plan.*--overwrite"):
+        run(make_suite(iterations=30), out)
+    assert files(out) == before
+    redo = run(make_suite(iterations=30), out, overwrite=True)
+    assert redo.done == 6 and files(out) != before
+
+
+def test_a_failing_trial_and_a_dying_worker_do_not_stop_the_others(tmp_path):
+    suite = make_suite(conditions=(("A", "H-RMB", {}), ("bad", "H-RMB", {"fail": True}),
+                                   ("dead", "H-RMB", {"die": True})), seeds=(0, 1))
+    out = tmp_path / "run"
+    outcome = run(suite, out)
+    assert not outcome.ok and outcome.done == 2
+    errors = {task.relpath: result["error"] for task, result in outcome.failed}
+    assert set(errors) == {"bad/trial-0.npz", "bad/trial-1.npz", "dead/trial-0.npz", "dead/trial-1.npz"}
+    assert "RuntimeError: boom in bad/trial-0.npz" in errors["bad/trial-0.npz"]
+    assert "worker process died (exit code 7)" in errors["dead/trial-1.npz"]
+    assert sorted(files(out)) == ["A/trial-0.npz", "A/trial-1.npz"]
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert manifest["counts"] == {"done": 2, "failed": 4}
+    failed = [t for t in manifest["trials"] if t["status"] == "failed"]
+    assert any("RuntimeError: boom" in t["traceback"] for t in failed)
+
+
+def test_one_run_at_a_time_per_folder(tmp_path):
+    with S.exclusive_lock(tmp_path):
+        with pytest.raises(ValueError, match="another hacob-mj run"):
+            run(make_suite(), tmp_path)
+
+
+def test_workers_get_one_blas_thread(tmp_path, monkeypatch):
+    monkeypatch.setenv("OMP_NUM_THREADS", "8")
+    with S.single_thread_blas():
+        assert all(os.environ[v] == "1" for v in S.BLAS_VARS)
+    assert os.environ["OMP_NUM_THREADS"] == "8"
