@@ -1,0 +1,270 @@
+"""The grasp / release / magnet rules of DESIGN.md section 3 on a live MuJoCo simulation.
+
+One implementation, used by the fast episode runner (``planar_mujoco``) and by the
+dm_control task (``planar_task``). Every decision is made from simulated positions
+(``site_xpos``, ``xpos``, ``xmat``) and every effect is a weld equality constraint switched
+in ``data.eq_active``; the kinematic model is never consulted.
+
+Within one control step the order is the kinematic model's (``kinematic.simulate``):
+
+1. ``before_physics()`` once the step's commands are in ``data.ctrl``: the gripper state
+   (+1 open if the gripper command >= 0, else -1; 0 before the first step) is read from
+   the actuator command; at a state change the held sticks are released (weld off,
+   velocities zeroed) *before* the physics runs, so a released stick stays where it was
+   at the end of the previous step, as in the kinematic model.
+2. the physics step (the caller's): held sticks follow the gripper through their welds,
+   a caught ball follows its magnet.
+3. ``after_physics()``: on an open -> closed change, each stick whose handle is within
+   the grasp radius of the gripper is placed at the gripper, aligned with it, and welded
+   there; then, while the ball is free, the magnets are checked in order (stick 1 first)
+   and the first within the magnet radius catches the ball (placed on the magnet, welded)
+   for the rest of the episode.
+
+The rules know only names and thresholds (``RuleConfig``); distances are 3-D. Placing a
+stick and stopping a released one are methods a subclass may override (the planar
+versions rotate about z and translate; a 3-D world with free joints overrides them).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+
+@dataclass(frozen=True)
+class StickNames:
+    """MJCF names of one stick: its body, handle and magnet sites, and its two welds
+    (gripper -> stick, stick -> ball)."""
+
+    body: str
+    handle_site: str
+    magnet_site: str
+    grasp_weld: str
+    magnet_weld: str
+
+
+@dataclass(frozen=True)
+class RuleConfig:
+    """Names and thresholds the rules need; nothing else about the world."""
+
+    gripper_site: str                 # the hand; its x axis is the direction a stick takes
+    gripper_actuator: str             # its command's sign is the gripper state
+    sticks: tuple[StickNames, ...]    # in checking order (stick 1 before stick 2)
+    ball_body: str
+    grasp_radius: float = 0.2
+    magnet_radius: float = 0.1
+
+
+PLANAR_RULES = RuleConfig(
+    gripper_site="gripper",
+    gripper_actuator="gripper",
+    sticks=(
+        StickNames("stick1", "handle1", "magnet1", "grasp1", "magnet1"),
+        StickNames("stick2", "handle2", "magnet2", "grasp2", "magnet2"),
+    ),
+    ball_body="ball",
+)
+
+
+def _id(model, objtype, name: str, what: str) -> int:
+    i = mujoco.mj_name2id(model, objtype, name)
+    if i < 0:
+        raise KeyError(f"the model has no {what} named {name!r}")
+    return i
+
+
+def body_dofs(model, body: int) -> np.ndarray:
+    """Indices in qvel of the dofs of the joints of ``body`` (not of its children)."""
+    start, num = int(model.body_dofadr[body]), int(model.body_dofnum[body])
+    return np.arange(start, start + max(num, 0))
+
+
+class ToolRules:
+    """Applies the rules to one (MjModel, MjData) pair; holds the per-episode state.
+
+    State (read-only for callers): ``gripper_state`` (0 before the first step),
+    ``held`` (one bool per stick), ``caught_by`` (index of the stick whose magnet holds
+    the ball, -1 while free).
+    """
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, config: RuleConfig = PLANAR_RULES):
+        self.model, self.data, self.config = model, data, config
+        self.gripper_site = _id(model, mujoco.mjtObj.mjOBJ_SITE, config.gripper_site, "site")
+        self.gripper_body = int(model.site_bodyid[self.gripper_site])
+        self.gripper_act = _id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, config.gripper_actuator, "actuator")
+        self.ball_body = _id(model, mujoco.mjtObj.mjOBJ_BODY, config.ball_body, "body")
+        self.ball_dofs = body_dofs(model, self.ball_body)
+        n = len(config.sticks)
+        self.stick_body = [_id(model, mujoco.mjtObj.mjOBJ_BODY, s.body, "body") for s in config.sticks]
+        self.handle_site = [_id(model, mujoco.mjtObj.mjOBJ_SITE, s.handle_site, "site") for s in config.sticks]
+        self.magnet_site = [_id(model, mujoco.mjtObj.mjOBJ_SITE, s.magnet_site, "site") for s in config.sticks]
+        self.grasp_weld = [_id(model, mujoco.mjtObj.mjOBJ_EQUALITY, s.grasp_weld, "equality") for s in config.sticks]
+        self.magnet_weld = [_id(model, mujoco.mjtObj.mjOBJ_EQUALITY, s.magnet_weld, "equality") for s in config.sticks]
+        self.stick_dofs = [body_dofs(model, b) for b in self.stick_body]
+        for i in range(n):
+            self._check_weld(self.grasp_weld[i], self.gripper_body, self.stick_body[i])
+            self._check_weld(self.magnet_weld[i], self.stick_body[i], self.ball_body)
+        self.welds = np.array(self.grasp_weld + self.magnet_weld)
+        self._grasp_r2 = config.grasp_radius ** 2
+        self._magnet_r2 = config.magnet_radius ** 2
+        self._n = n
+        self.reset()
+
+    def _check_weld(self, eq: int, body1: int, body2: int) -> None:
+        m = self.model
+        name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_EQUALITY, eq)
+        if m.eq_type[eq] != mujoco.mjtEq.mjEQ_WELD or m.eq_objtype[eq] != mujoco.mjtObj.mjOBJ_BODY:
+            raise ValueError(f"equality {name!r} must be a weld between bodies")
+        if (int(m.eq_obj1id[eq]), int(m.eq_obj2id[eq])) != (body1, body2):
+            want = (mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, body1),
+                    mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, body2))
+            raise ValueError(f"weld {name!r} must join bodies {want[0]!r} (body1) and {want[1]!r} (body2)")
+
+    # ---------------------------------------------------------------- episode state
+    def reset(self) -> None:
+        """Episode start: all welds off, gripper state 0, nothing held, ball free."""
+        self.data.eq_active[self.welds] = 0
+        self.gripper_state = 0.0
+        self.closing = False
+        self.held = [False] * self._n
+        self.caught_by = -1
+
+    def before_physics(self) -> None:
+        """After the step's commands are written, before stepping: release on a change."""
+        state = 1.0 if self.data.ctrl[self.gripper_act] >= 0.0 else -1.0
+        prev = self.gripper_state
+        self.gripper_state = state
+        self.closing = prev == 1.0 and state == -1.0
+        if state != prev:
+            for i in range(self._n):
+                if self.held[i]:
+                    self.release(i)
+
+    def after_physics(self) -> None:
+        """After stepping (positions up to date): grasp on closing, then the magnets."""
+        if self.closing:
+            self._grasp()
+        if self.caught_by < 0:
+            self._magnets()
+
+    # ---------------------------------------------------------------- the rules
+    def _dist2(self, a: np.ndarray, b: np.ndarray) -> float:
+        dx, dy, dz = a[0] - b[0], a[1] - b[1], a[2] - b[2]
+        return dx * dx + dy * dy + dz * dz
+
+    def _grasp(self) -> None:
+        d = self.data
+        hand = d.site_xpos[self.gripper_site]
+        near = [self._dist2(d.site_xpos[self.handle_site[i]], hand) <= self._grasp_r2 for i in range(self._n)]
+        # decide from the positions of this step first, then move: grasping one stick
+        # must not change whether the other one is within reach
+        for i in range(self._n):
+            if near[i]:
+                self.place_stick(i)
+                self._activate(self.grasp_weld[i])
+                self.held[i] = True
+
+    def _magnets(self) -> None:
+        d = self.data
+        ball = d.xpos[self.ball_body]
+        for i in range(self._n):
+            if self._dist2(d.site_xpos[self.magnet_site[i]], ball) <= self._magnet_r2:
+                self.place_ball(i)
+                self._activate(self.magnet_weld[i])
+                self.caught_by = i
+                return
+
+    def release(self, i: int) -> None:
+        """Let go of stick ``i``: weld off, then stop it where it is."""
+        self.data.eq_active[self.grasp_weld[i]] = 0
+        self.held[i] = False
+        self.stop_stick(i)
+
+    # ---------------------------------------------------------------- overridable moves
+    def place_stick(self, i: int) -> None:
+        """Put stick i's handle on the gripper site, its handle->magnet axis (the handle
+        site's x axis) along the gripper site's x axis. Planar: rotate the stick's hinge
+        about z, then translate it along its slide joints."""
+        m, d = self.model, self.data
+        g = d.site_xmat[self.gripper_site]
+        h = d.site_xmat[self.handle_site[i]]
+        # x axes are the first column of the row-major 3x3 matrices
+        delta = math.atan2(g[3], g[0]) - math.atan2(h[3], h[0])
+        rotate_about_z(m, d, self.stick_body[i], delta)
+        mujoco.mj_kinematics(m, d)
+        translate_body(m, d, self.stick_body[i], d.site_xpos[self.gripper_site] - d.site_xpos[self.handle_site[i]])
+        d.qvel[self.stick_dofs[i]] = 0.0
+        mujoco.mj_forward(m, d)
+
+    def place_ball(self, i: int) -> None:
+        """Put the ball's centre on magnet i (translation only)."""
+        m, d = self.model, self.data
+        translate_body(m, d, self.ball_body, d.site_xpos[self.magnet_site[i]] - d.xpos[self.ball_body])
+        d.qvel[self.ball_dofs] = 0.0
+        mujoco.mj_forward(m, d)
+
+    def stop_stick(self, i: int) -> None:
+        """A released stick stays where it is: zero its velocities (and the ball's, if its
+        magnet holds the ball, so that the magnet weld does not drag the stick on)."""
+        d = self.data
+        d.qvel[self.stick_dofs[i]] = 0.0
+        if self.caught_by == i:
+            d.qvel[self.ball_dofs] = 0.0
+
+    # ---------------------------------------------------------------- weld switching
+    def _activate(self, eq: int) -> None:
+        """Weld on, holding the two bodies in their current relative pose."""
+        set_weld_to_current_pose(self.model, self.data, eq)
+        self.data.eq_active[eq] = 1
+
+
+def set_weld_to_current_pose(model, data, eq: int) -> None:
+    """Write into ``model.eq_data[eq]`` the current pose of body2 in body1's frame, with
+    the anchor at body2's origin, so that the weld holds the bodies as they are now."""
+    b1, b2 = int(model.eq_obj1id[eq]), int(model.eq_obj2id[eq])
+    p1, q1 = data.xpos[b1], data.xquat[b1]
+    p2, q2 = data.xpos[b2], data.xquat[b2]
+    q1inv = np.empty(4)
+    mujoco.mju_negQuat(q1inv, q1)
+    relpos = np.empty(3)
+    mujoco.mju_rotVecQuat(relpos, p2 - p1, q1inv)
+    relquat = np.empty(4)
+    mujoco.mju_mulQuat(relquat, q1inv, q2)
+    eqd = model.eq_data[eq]
+    eqd[0:3] = 0.0
+    eqd[3:6] = relpos
+    eqd[6:10] = relquat
+
+
+def translate_body(model, data, body: int, delta: np.ndarray) -> None:
+    """Move ``body`` by the world vector ``delta`` through its own joints: the first 3
+    qpos of a free joint, or its slide joints (axes taken as orthonormal)."""
+    start, num = int(model.body_jntadr[body]), int(model.body_jntnum[body])
+    moved = np.zeros(3)
+    for j in range(start, start + num):
+        adr = int(model.jnt_qposadr[j])
+        kind = model.jnt_type[j]
+        if kind == mujoco.mjtJoint.mjJNT_FREE:
+            data.qpos[adr:adr + 3] += delta
+            return
+        if kind == mujoco.mjtJoint.mjJNT_SLIDE:
+            axis = data.xaxis[j]
+            step = float(axis @ delta)
+            data.qpos[adr] += step
+            moved += step * axis
+    if np.linalg.norm(moved - delta) > 1e-9:
+        name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, body)
+        raise ValueError(f"body {name!r} cannot be translated by {delta} with its slide joints")
+
+
+def rotate_about_z(model, data, body: int, angle: float) -> None:
+    """Turn ``body`` by ``angle`` rad about its hinge joint with a z axis."""
+    start, num = int(model.body_jntadr[body]), int(model.body_jntnum[body])
+    for j in range(start, start + num):
+        if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE and abs(abs(data.xaxis[j][2]) - 1.0) < 1e-9:
+            data.qpos[model.jnt_qposadr[j]] += angle * np.sign(data.xaxis[j][2])
+            return
+    name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, body)
+    raise ValueError(f"body {name!r} has no hinge about z to rotate it with")

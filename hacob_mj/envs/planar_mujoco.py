@@ -1,0 +1,204 @@
+"""The planar tool-use world simulated in MuJoCo: ``envs.load("planar_tools")``.
+
+An episode, from rest: the 12 motor parameters are rolled out as 4 DMPs (clipped to
+[-1, 1]), giving 50 control steps of position targets (3 joints + gripper). Each control
+step writes the commands to the actuators, lets ``ToolRules`` release on a gripper change,
+runs the substeps of physics in one ``mj_step`` call, refreshes the positions, and lets
+the rules grasp and catch. The 25 outcome values are read from the simulation: the
+gripper site, the magnet sites and the ball body (DESIGN.md section 3 layout).
+
+This is the fast path the learner calls once per iteration: raw ``mujoco`` bindings, one
+model and data per world, index arrays computed once, no per-step allocation.
+
+For rendering and inspection, ``world.model`` / ``world.data`` are the raw MuJoCo objects
+and ``world.run_episode(m, on_step)`` runs one episode calling ``on_step(t, model, data)``
+after each of the 50 control steps (rules applied, positions up to date).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from ..dmp import N_STEPS, check_motor, rollout
+from ..paths import model_path
+from . import planar_spec as P
+from .base import World
+from .mujoco_rules import PLANAR_RULES, RuleConfig, ToolRules
+
+MODEL_FILE = "planar_tools.xml"
+# actuator name -> index of the command (3 joints + gripper) it receives
+ACTUATOR_COMMANDS = {"joint1": 0, "joint2": 1, "joint3": 2, "gripper": 3, "gripper_right": 3}
+SUBSTEPS_NUMERIC = "hacob_substeps"
+
+
+class SimulationError(RuntimeError):
+    """MuJoCo reported an instability or warning during an episode."""
+
+
+def substeps_of(model: mujoco.MjModel) -> int:
+    """Physics steps per control step, from the MJCF's custom numeric ``hacob_substeps``."""
+    i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, SUBSTEPS_NUMERIC)
+    if i < 0:
+        raise KeyError(f"the model has no custom numeric {SUBSTEPS_NUMERIC!r} (substeps per control step)")
+    n = int(model.numeric_data[model.numeric_adr[i]])
+    if n < 1:
+        raise ValueError(f"{SUBSTEPS_NUMERIC} must be >= 1, got {n}")
+    return n
+
+
+def actuator_map(model: mujoco.MjModel, commands: dict[str, int] = ACTUATOR_COMMANDS) -> np.ndarray:
+    """For each actuator of the model (in order), the index of its command."""
+    order = np.full(model.nu, -1)
+    for name, k in commands.items():
+        a = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
+        if a < 0:
+            raise KeyError(f"the model has no actuator named {name!r}")
+        order[a] = k
+    if (order < 0).any():
+        missing = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_ACTUATOR, a) for a in np.flatnonzero(order < 0)]
+        raise KeyError(f"actuators without a command: {missing}")
+    return order
+
+
+def check_warnings(data: mujoco.MjData, episode: int) -> None:
+    """Raise SimulationError if MuJoCo counted any warning or the state is not finite."""
+    counts = data.warning.number
+    if counts.any():
+        w = int(np.flatnonzero(counts)[0])
+        raise SimulationError(
+            f"episode {episode}: MuJoCo warning {mujoco.mjtWarning(w).name} ({int(counts[w])} times, "
+            f"last info {int(data.warning.lastinfo[w])}); the simulation is unstable, "
+            f"refusing to return its outcome")
+    if not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all() and np.isfinite(data.qacc).all()):
+        raise SimulationError(f"episode {episode}: non-finite qpos/qvel/qacc")
+
+
+class MujocoPlanarWorld(World):
+    """The paper's 2D world in MuJoCo. ``xml_path`` selects another MJCF (same names)."""
+
+    def __init__(self, name: str = "planar_tools", xml_path: str | Path | None = None,
+                 rules: RuleConfig = PLANAR_RULES):
+        self.spec = P.planar_spec(name)
+        self.xml_path = Path(xml_path) if xml_path is not None else model_path(MODEL_FILE)
+        self.model = mujoco.MjModel.from_xml_path(str(self.xml_path))
+        self.data = mujoco.MjData(self.model)
+        self.rules = ToolRules(self.model, self.data, rules)
+        self.substeps = substeps_of(self.model)
+        self.command_of_actuator = actuator_map(self.model)
+        m = self.model
+        obj = mujoco.mjtObj
+        self._hand = mujoco.mj_name2id(m, obj.mjOBJ_SITE, rules.gripper_site)
+        self._magnets = list(self.rules.magnet_site)
+        self._ball = self.rules.ball_body
+        self._samples = frozenset(P.SAMPLE_STEPS)
+        # the eq_data the MJCF declared; welds rewrite it at activation, reset restores it
+        self._eq_data0 = m.eq_data.copy()
+
+    # ------------------------------------------------------------------ episodes
+    def commands(self, m: np.ndarray) -> np.ndarray:
+        """The (50, 4) clipped commands of motor parameters m (validated, clipped)."""
+        params = np.clip(check_motor(m, self.motor_dim), self.spec.motor_low, self.spec.motor_high)
+        return np.clip(rollout(params[0]), -1.0, 1.0)
+
+    def reset(self) -> None:
+        """Everything at rest: qpos0, zero velocities, welds off, rule state cleared."""
+        mujoco.mj_resetData(self.model, self.data)
+        self.model.eq_data[:] = self._eq_data0
+        self.rules.reset()
+        mujoco.mj_forward(self.model, self.data)
+
+    def _episode(self, ctrl_traj: np.ndarray, out: np.ndarray, episode: int) -> None:
+        """Run one episode (ctrl_traj: (50, nu) actuator commands) and write the 25
+        unclipped outcome values into ``out``. The hot loop of the project."""
+        model, data, rules = self.model, self.data, self.rules
+        mujoco.mj_resetData(model, data)
+        rules.reset()
+        ctrl = data.ctrl
+        site_xpos = data.site_xpos
+        hand, mag1, mag2 = self._hand, self._magnets[0], self._magnets[1]
+        nsub = self.substeps
+        step, kinematics = mujoco.mj_step, mujoco.mj_kinematics
+        before, after = rules.before_physics, rules.after_physics
+        k = 0
+        for t in range(N_STEPS):
+            ctrl[:] = ctrl_traj[t]
+            before()
+            step(model, data, nsub)
+            kinematics(model, data)
+            after()
+            if t in self._samples:
+                h, a, b = site_xpos[hand], site_xpos[mag1], site_xpos[mag2]
+                out[k] = h[0]
+                out[3 + k] = h[1]
+                out[6 + k] = rules.gripper_state
+                out[9 + k] = a[0]
+                out[12 + k] = a[1]
+                out[15 + k] = b[0]
+                out[18 + k] = b[1]
+                k += 1
+        ball = data.xpos[self._ball]
+        out[21] = ball[0]
+        out[22] = ball[1]
+        check_warnings(data, episode)
+
+    def _execute_batch(self, M: np.ndarray) -> np.ndarray:
+        traj = np.clip(rollout(M), -1.0, 1.0)                    # (n, 50, 4)
+        ctrl = np.ascontiguousarray(traj[:, :, self.command_of_actuator])   # (n, 50, nu)
+        out = np.empty((M.shape[0], 25))
+        for e in range(M.shape[0]):
+            self._episode(ctrl[e], out[e], e)
+        self.model.eq_data[:] = self._eq_data0
+        box, dist = P.box_outcome(out[:, 21:23])
+        out[:, 23] = box
+        out[:, 24] = dist
+        return out
+
+    def run_episode(self, m, on_step=None) -> dict[str, np.ndarray]:
+        """One episode from rest with per-step records, for rendering and inspection.
+
+        ``on_step(t, model, data)``, if given, is called after each control step t (0-49),
+        once the rules have been applied and the positions are up to date; it must not
+        change the simulation. Returns per-step arrays: ``commands`` (50, 4), ``hand``
+        (50, 2), ``hand_angle`` (50,) in units of pi, ``gripper`` (50,), ``magnets``
+        (50, 2, 2) [step, stick, xy], ``ball`` (50, 2), ``held`` (50, 2) bool,
+        ``caught_by`` (50,) (-1 while free), ``qpos`` (50, nq), and ``outcome`` (25,) -
+        the same values ``execute(m)`` returns.
+        """
+        if np.ndim(m) != 1:
+            raise ValueError(f"run_episode takes one motor vector of shape ({self.motor_dim},); got {np.shape(m)}")
+        cmd = self.commands(m)
+        ctrl_traj = cmd[:, self.command_of_actuator]
+        model, data, rules = self.model, self.data, self.rules
+        self.reset()
+        rec = {
+            "commands": cmd, "hand": np.empty((N_STEPS, 2)), "hand_angle": np.empty(N_STEPS),
+            "gripper": np.empty(N_STEPS), "magnets": np.empty((N_STEPS, 2, 2)),
+            "ball": np.empty((N_STEPS, 2)), "held": np.empty((N_STEPS, 2), dtype=bool),
+            "caught_by": np.empty(N_STEPS, dtype=int), "qpos": np.empty((N_STEPS, model.nq)),
+        }
+        for t in range(N_STEPS):
+            data.ctrl[:] = ctrl_traj[t]
+            rules.before_physics()
+            mujoco.mj_step(model, data, self.substeps)
+            mujoco.mj_kinematics(model, data)
+            rules.after_physics()
+            rec["hand"][t] = data.site_xpos[self._hand][:2]
+            xm = data.site_xmat[self._hand]
+            rec["hand_angle"][t] = np.arctan2(xm[3], xm[0]) / np.pi
+            rec["gripper"][t] = rules.gripper_state
+            for i, s in enumerate(self._magnets):
+                rec["magnets"][t, i] = data.site_xpos[s][:2]
+            rec["ball"][t] = data.xpos[self._ball][:2]
+            rec["held"][t] = rules.held
+            rec["caught_by"][t] = rules.caught_by
+            rec["qpos"][t] = data.qpos
+            if on_step is not None:
+                on_step(t, model, data)
+        check_warnings(data, 0)
+        from .kinematic import outcome  # the layout only: values come from the records above
+        raw = outcome(rec["hand"][None], rec["gripper"][None], rec["magnets"][None], rec["ball"][-1][None])[0]
+        rec["outcome"] = np.clip(raw, self.spec.sensory_low, self.spec.sensory_high)
+        self.model.eq_data[:] = self._eq_data0
+        return rec
