@@ -34,7 +34,7 @@ def fake_trial(task, on_progress):
         tool_iteration=np.arange(2), tool_goal=np.zeros((2, 2)), tool_choice=np.array([3, 6]),
         meta={"env": task.world, "condition": task.condition, "seed": task.seed,
               "iterations": task.iterations, "bootstrap": task.config["bootstrap"],
-              "config": task.config})
+              "config": task.config, **({"label": task.label} if task.label != task.condition else {})})
 
 
 FAKE = f"{fake_trial.__module__}:fake_trial"
@@ -151,3 +151,124 @@ def test_workers_get_one_blas_thread(tmp_path, monkeypatch):
     with S.single_thread_blas():
         assert all(os.environ[v] == "1" for v in S.BLAS_VARS)
     assert os.environ["OMP_NUM_THREADS"] == "8"
+
+
+def fail_on_seed_1(task, on_progress):
+    if task.seed == 1:
+        raise ValueError("seed 1 is cursed")
+    return fake_trial(task, on_progress)
+
+
+def test_cli_reports_failures_with_exit_code_1(tmp_path, monkeypatch, capsys):
+    from hacob_mj.cli import main
+    monkeypatch.setattr(S, "DEFAULT_TRIAL", f"{fail_on_seed_1.__module__}:fail_on_seed_1")
+    suite = tmp_path / "two.toml"
+    suite.write_text('world = "planar_tools_kinematic"\niterations = 10\ntrials = 2\nconditions = ["H-RMB"]\n')
+    rc = main(["run", str(suite), "--out", str(tmp_path / "out"), "--workers", "2", "--no-progress", "--no-report"])
+    err = capsys.readouterr().err
+    assert rc == 1 and "failed: H-RMB/trial-1.npz: ValueError: seed 1 is cursed" in err
+    assert (tmp_path / "out/H-RMB/trial-0.npz").is_file()
+
+
+def test_cli_refuses_a_bad_suite_before_running(tmp_path, capsys):
+    from hacob_mj.cli import main
+    bad = tmp_path / "bad.toml"
+    bad.write_text('world = "planar_tools_kinematic"\niterations = 10\ntrials = 1\n'
+                   'conditions = [{ name = "H-RMB", overrides = { epsilon = 2 } }]\n')
+    rc = main(["run", str(bad), "--out", str(tmp_path / "out")])
+    assert rc == 2 and f"{bad}: conditions[0].overrides.epsilon" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+
+
+# --- with the real learner (kinematic world, short trials) --------------------------------
+
+REAL = '''world = "planar_tools_kinematic"
+iterations = {iterations}
+trials = {trials}
+conditions = ["F-RGB", "H-RMB", "H-P-AMB", "H-P-AMB-CTC",
+              {{ name = "H-P-AMB", label = "H-P-AMB-k5", overrides = {{ k = 5 }} }}]
+'''
+
+
+def real_suite(tmp_path, iterations=150, trials=2):
+    from hacob_mj.registry import load_suite
+    path = tmp_path / "real.toml"
+    path.write_text(REAL.format(iterations=iterations, trials=trials))
+    return path, load_suite(path)
+
+
+def test_smoke_suite_end_to_end_with_report(tmp_path, capsys):
+    from hacob_mj.cli import main
+    out = tmp_path / "smoke"
+    assert main(["run", "smoke", "--out", str(out), "--workers", "2", "--no-progress"]) == 0
+    names = ["F-RGB", "F-RmB", "H-GR-AMB", "H-P-AMB", "H-P-AMB-CTC", "H-RMB"]
+    assert set(files(out)) == {f"{n}/trial-0.npz" for n in names}
+    for path in out.glob("*/trial-0.npz"):
+        log = trial_log.load(path)
+        assert log.meta["env"] == "planar_tools_kinematic" and log.n == 100 + log.meta["iterations"]
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert manifest["suite"] == "smoke" and manifest["counts"] == {"done": 6} and manifest["finished"]
+    report = json.loads((out / "report.json").read_text())
+    assert sorted(report["conditions"]) == names and (out / "report.md").is_file()
+    capsys.readouterr()
+    assert main(["run", "smoke", "--out", str(out), "--no-progress", "--no-report"]) == 0
+    assert "6 of 6 trials already complete" in capsys.readouterr().err
+
+
+def test_relabelled_condition_is_its_own_trial(tmp_path):
+    _, suite = real_suite(tmp_path, iterations=60, trials=1)
+    out = tmp_path / "out"
+    assert S.run_suite(suite, out, workers=2, progress=False, echo=lambda t: None).ok
+    a, b = trial_log.load(out / "H-P-AMB/trial-0.npz"), trial_log.load(out / "H-P-AMB-k5/trial-0.npz")
+    assert "label" not in a.meta and b.meta["label"] == "H-P-AMB-k5"
+    assert a.meta["config"]["k"] == 20 and b.meta["config"]["k"] == 5
+
+
+def _alive(pgid):
+    try:
+        os.killpg(pgid, 0)
+    except ProcessLookupError:
+        return False
+    return True
+
+
+def test_sigkill_mid_run_then_resume_gives_the_same_bytes(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+    path, suite = real_suite(tmp_path)
+    reference = tmp_path / "reference"
+    assert S.run_suite(suite, reference, workers=1, progress=False, echo=lambda t: None).ok
+    want = files(reference)
+    assert len(want) == 10
+
+    out = tmp_path / "killed"
+    proc = subprocess.Popen([sys.executable, "-m", "hacob_mj.cli", "run", str(path), "--out", str(out),
+                             "--workers", "2", "--no-progress", "--no-report"],
+                            start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None:
+        done = [p for p in out.glob("*/trial-*.npz") if trial_log.is_complete(p)]
+        if len(done) >= 3:
+            break
+        time.sleep(0.02)
+    assert proc.poll() is None, proc.stderr.read().decode()
+    os.kill(proc.pid, signal.SIGKILL)   # the driver only: its orphaned workers must go too
+    proc.wait()
+    deadline = time.monotonic() + 15
+    while _alive(proc.pid) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not _alive(proc.pid), "worker processes outlived the killed run"
+
+    present = sorted(out.glob("*/trial-*.npz"))
+    assert 3 <= len(present) < 10
+    for p in present:  # nothing that looks like a trial file is anything but a whole one
+        assert trial_log.is_complete(p), p
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert not manifest["finished"]
+
+    resumed = S.run_suite(suite, out, workers=2, progress=False, echo=lambda t: None)
+    assert resumed.ok and resumed.reused == len(present) and resumed.done == 10 - len(present)
+    assert files(out) == want
+    assert not list(out.glob("*/.*.tmp"))

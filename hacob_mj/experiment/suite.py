@@ -99,8 +99,11 @@ def learner_trial(task: TrialTask, on_progress: Callable[[int], None]):
         on_progress(done - done_so_far[0])
         done_so_far[0] = done
 
-    return run_trial(task.world, task.condition, task.iterations, task.seed,
-                     overrides=dict(task.overrides) or None, on_progress=report)
+    trial = run_trial(task.world, task.condition, task.iterations, task.seed,
+                      overrides=dict(task.overrides) or None, on_progress=report)
+    if task.label != task.condition:  # a relabelled condition (same name, other overrides)
+        trial.log.meta["label"] = task.label
+    return trial
 
 
 def resolve_trial_fn(ref: str) -> Callable:
@@ -141,11 +144,12 @@ def inspect_trial(task: TrialTask, out_dir: Path) -> tuple[str, str]:
         meta = trial_log.load(path).meta
     except (ValueError, FileNotFoundError) as err:
         return "broken", str(err)
-    planned = {"env": task.world, "condition": task.condition, "seed": task.seed,
-               "iterations": task.iterations, "config": task.config}
+    planned = {"env": task.world, "condition": task.condition, "label": task.label,
+               "seed": task.seed, "iterations": task.iterations, "config": task.config}
     for key, want in planned.items():
-        if _canonical(meta.get(key)) != _canonical(want):
-            return "conflict", f"{path}: its {key} is {_canonical(meta.get(key))[:200]}, planned {_canonical(want)[:200]}"
+        have = meta.get(key, meta.get("condition")) if key == "label" else meta.get(key)
+        if _canonical(have) != _canonical(want):
+            return "conflict", f"{path}: its {key} is {_canonical(have)[:200]}, planned {_canonical(want)[:200]}"
     return "done", ""
 
 
@@ -464,12 +468,13 @@ class _Tracker:
 
 def run_suite(suite: Suite, out_dir: str | os.PathLike, *, workers: int | None = None,
               executor: str = "process", address: str | None = None,
-              trial_ref: str = DEFAULT_TRIAL, progress: bool = True, overwrite: bool = False,
+              trial_ref: str | None = None, progress: bool = True, overwrite: bool = False,
               config_of: Callable[[str, dict], dict] = planned_config,
               echo: Callable[[str], None] | None = None) -> SuiteOutcome:
     """Run what is left of the suite into ``out_dir``. Raises ValueError before running
     anything if the folder holds complete trials of another plan (unless ``overwrite``)."""
     echo = echo or (lambda text: print(text, file=sys.stderr))
+    trial_ref = trial_ref or DEFAULT_TRIAL
     if executor not in ("process", "ray"):
         raise ValueError(f"unknown executor {executor!r} (process or ray)")
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
