@@ -1,0 +1,24 @@
+"""The paper's measures, the overlapping-waves rule, statistics, figures and the report.
+
+Data flow one way: trial file -> measures (behaviour, abrupt changes, exploration, tool
+choices, interests) -> statistics and figures -> report. Every measure reads the world's
+layout from its ``WorldSpec``, never from hard-coded indices.
+"""
+from .abrupt import abrupt_changes, trial_abrupt_changes
+from .behaviour import CATEGORIES, behaviour, behaviour_curves, late_percentages
+from .exploration import exploration, exploration_curves, grid_cells
+from .stats import mann_whitney, stars
+from .tools import interests_over_time, tool_choice_map
+from .waves import criteria as waves_criteria
+from .waves import overlapping_waves
+
+
+def analyze(run_dir, out=None, skip_bad: bool = False) -> dict:
+    """See ``hacob_mj.analysis.report.analyze`` (imported lazily: it loads matplotlib)."""
+    from .report import analyze as _analyze
+    return _analyze(run_dir, out, skip_bad=skip_bad)
+
+
+__all__ = ["CATEGORIES", "abrupt_changes", "analyze", "behaviour", "behaviour_curves", "exploration",
+           "exploration_curves", "grid_cells", "interests_over_time", "late_percentages", "mann_whitney",
+           "overlapping_waves", "stars", "tool_choice_map", "trial_abrupt_changes", "waves_criteria"]

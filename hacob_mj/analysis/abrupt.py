@@ -1,0 +1,24 @@
+"""Abrupt changes of behaviour curves, exactly as DESIGN.md section 6 (Table 1)."""
+from __future__ import annotations
+
+import numpy as np
+
+WINDOW = 10   # bins of the running mean (10 x 100 = 1000 iterations)
+STEP = 10.0   # a change of this many percentage points or more is abrupt
+
+
+def abrupt_changes(curve: np.ndarray, window: int = WINDOW, step: float = STEP) -> int:
+    """Running mean over ``window`` bins, keep every ``window``-th value, count the steps
+    between consecutive kept values of ``step`` points or more."""
+    curve = np.asarray(curve, dtype=float)
+    if curve.ndim != 1:
+        raise ValueError(f"abrupt_changes: a curve is 1-D, got shape {curve.shape}")
+    if curve.shape[0] < window:
+        return 0
+    mean = np.convolve(curve, np.ones(window) / window, mode="valid")[::window]
+    return int((np.abs(np.diff(mean)) >= step).sum())
+
+
+def trial_abrupt_changes(pct: np.ndarray, window: int = WINDOW, step: float = STEP) -> int:
+    """A trial's count: the sum over its behaviour curves (rows of ``pct``)."""
+    return int(sum(abrupt_changes(row, window, step) for row in np.asarray(pct)))

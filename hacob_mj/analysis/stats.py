@@ -1,0 +1,43 @@
+"""Mann-Whitney U tests between conditions, with the paper's star notation."""
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+from scipy.stats import mannwhitneyu
+
+STARS = ((1e-4, "****"), (1e-3, "***"), (1e-2, "**"), (5e-2, "*"))
+
+
+def stars(p: float) -> str:
+    """'*' p<0.05, '**' p<0.01, '***' p<0.001, '****' p<0.0001, '' otherwise."""
+    for threshold, mark in STARS:
+        if p < threshold:
+            return mark
+    return ""
+
+
+def mann_whitney(a, b) -> tuple[float, float]:
+    """Two-sided Mann-Whitney U of samples a and b: (U of a, p). Identical constant samples
+    give p = 1 (no evidence of a difference) instead of scipy's NaN."""
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    if a.size == 0 or b.size == 0:
+        raise ValueError("mann_whitney: both samples need at least one value")
+    u, p = mannwhitneyu(a, b, alternative="two-sided")
+    p = float(p)
+    return float(u), (1.0 if math.isnan(p) else p)
+
+
+def pairwise(samples: dict[str, dict[str, list]], measures) -> list[dict]:
+    """Every pair of conditions (in the given order) on every measure.
+
+    ``samples[condition][measure]`` is the per-trial values.
+    """
+    tests = []
+    for measure in measures:
+        for a, b in itertools.combinations(samples, 2):
+            u, p = mann_whitney(samples[a][measure], samples[b][measure])
+            tests.append({"measure": measure, "a": a, "b": b, "u": u, "p": p, "stars": stars(p)})
+    return tests

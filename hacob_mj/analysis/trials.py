@@ -1,0 +1,124 @@
+"""Finding trial files under a run directory and reducing each to what the report needs.
+
+A trial log of the paper's scale holds 100 100 outcomes; a suite holds hundreds of them.
+Each file is read once and reduced to its measures (a few kilobytes); the bulky arrays
+that single-trial figures need (ball positions, tool choices, interests) are kept only
+for the trial with the lowest seed of each condition, the one those figures show.
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .. import envs
+from ..experiment import log as trial_log
+from .abrupt import trial_abrupt_changes
+from .behaviour import behaviour, behaviour_curves, late_percentages
+from .exploration import exploration, exploration_curves
+from .tools import interests_over_time, tool_choice_map
+from .waves import criteria
+
+PATTERN = "trial-*.npz"
+CURVE_POINTS = 101   # exploration-vs-iterations checkpoints (0 %, 1 %, .., 100 % of episodes)
+
+
+@dataclass
+class TrialSummary:
+    path: Path
+    env: str
+    condition: str
+    seed: int
+    iterations: int
+    bootstrap: int
+    n: int
+    centres: np.ndarray            # behaviour-curve bin centres (episodes)
+    pct: np.ndarray                # (3, bins) hand / stick / object %
+    abrupt_changes: int
+    waves: dict
+    exploration: dict[str, int]
+    exploration_at: np.ndarray     # episodes
+    exploration_curve: dict[str, np.ndarray]
+    late_pct: dict[str, float]
+    detail: dict = field(default_factory=dict)   # bulky arrays, for the figure trial only
+
+
+def find_trial_files(run_dir: str | os.PathLike) -> list[Path]:
+    """Every ``trial-*.npz`` under ``run_dir``, recursively, in a stable order (timing
+    sidecars and manifests are other names and are not matched)."""
+    run_dir = Path(run_dir)
+    if not run_dir.is_dir():
+        raise FileNotFoundError(f"run directory {run_dir} does not exist or is not a directory")
+    return sorted(p for p in run_dir.rglob(PATTERN) if p.is_file())
+
+
+def summarize(log: trial_log.TrialLog, path: Path, keep_detail: bool = False) -> TrialSummary:
+    meta = log.meta
+    for key in ("env", "condition"):
+        if key not in meta:
+            raise ValueError(f"{path}: trial meta has no {key!r}")
+    spec = envs.spec(meta["env"])
+    s = np.asarray(log.s)
+    if s.ndim != 2 or s.shape[1] != spec.sensory_dim:
+        raise ValueError(f"{path}: outcomes have shape {s.shape}, world {spec.name!r} has {spec.sensory_dim} dims")
+    codes = behaviour(s, spec.behaviour)
+    centres, pct = behaviour_curves(codes)
+    iterations = int(meta.get("iterations", log.n))
+    at = np.unique(np.linspace(0, log.n, CURVE_POINTS).round().astype(np.int64))
+    summary = TrialSummary(
+        path=path, env=spec.name, condition=str(meta["condition"]), seed=int(meta.get("seed", -1)),
+        iterations=iterations, bootstrap=int(meta.get("bootstrap", 0)), n=log.n,
+        centres=centres, pct=pct, abrupt_changes=trial_abrupt_changes(pct),
+        waves=criteria(centres, *pct), exploration=exploration(s, spec),
+        exploration_at=at, exploration_curve=exploration_curves(s, spec, at),
+        late_pct=late_percentages(codes, iterations),
+    )
+    if keep_detail:
+        ix, iy = spec.exploration["object"]
+        summary.detail = {"object": s[:, [ix, iy]].astype(np.float32),
+                          "object_moved": codes == 2,
+                          "interests": interests_over_time(log, spec),
+                          "tools": tool_choice_map(log, spec),
+                          "bounds": spec.exploration_bounds}
+    return summary
+
+
+def load_summaries(files: list[Path], skip_bad: bool = False) -> tuple[list[TrialSummary], list[str]]:
+    """Summaries of the readable trials and the names of the others (with why).
+
+    Unless ``skip_bad``, any unreadable or incomplete file is an error naming all of them.
+    """
+    summaries: list[TrialSummary] = []
+    bad: list[str] = []
+    detail_seed: dict[str, int] = {}
+    for path in files:
+        try:
+            log = trial_log.load(path)
+            cond, seed = str(log.meta.get("condition")), int(log.meta.get("seed", -1))
+            keep = cond not in detail_seed or seed < detail_seed[cond]
+            summary = summarize(log, path, keep_detail=keep)
+        except (ValueError, KeyError) as err:
+            bad.append(str(err.args[0] if err.args else err))
+            continue
+        if keep:
+            for other in summaries:
+                if other.condition == cond:
+                    other.detail = {}
+            detail_seed[cond] = seed
+        summaries.append(summary)
+    if bad and not skip_bad:
+        raise ValueError(f"{len(bad)} trial file(s) unreadable or incomplete:\n  " + "\n  ".join(bad))
+    return summaries, bad
+
+
+def check_comparable(summaries: list[TrialSummary]) -> None:
+    """Refuse trials of different lengths or worlds, naming them."""
+    for attr, what in (("n", "lengths (episodes)"), ("env", "worlds")):
+        groups: dict = {}
+        for s in summaries:
+            groups.setdefault(getattr(s, attr), []).append(str(s.path))
+        if len(groups) > 1:
+            lines = [f"{key}: {', '.join(names)}" for key, names in sorted(groups.items(), key=lambda kv: str(kv[0]))]
+            raise ValueError(f"trials of different {what} cannot be compared in one report:\n  " + "\n  ".join(lines))

@@ -1,0 +1,137 @@
+"""An automated rule for the paper's overlapping-waves criteria (Table 1).
+
+The authors judged by eye whether stick and object behaviours "increase from 0 to more
+than 10 % (potentially after an initial phase with a steady low value), are followed by a
+curve with small slope and no abrupt changes, and object starts to rise at least 1000
+iterations after stick". The rule, in two sentences:
+
+    The curves are averaged over consecutive windows of 2000 iterations; a curve has
+    risen at the first window above 10 % or above half its final level (its median over
+    the second half of the trial), whichever is lower. A trial meets the criteria when
+    the stick and object final levels both exceed 10 %, the object rises at least 1000
+    iterations after the stick, and from its rise on neither curve changes by 15 points
+    or more between consecutive windows.
+
+Window and step were calibrated against the authors' verdicts on 300 of their trials
+(``docs/waves-calibration.md``); 10 % and 1000 iterations are the paper's. The hand curve
+is not judged (its fall when tools are first used is abrupt in trials the authors
+accepted). Trials shorter than two windows cannot show the pattern and are rejected.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+WINDOW = 2000.0     # iterations per judging window
+STEP = 15.0         # percentage points: a larger change between windows is abrupt
+RISE = 10.0         # the paper's "more than 10 %"
+GAP = 1000.0        # the paper's "at least 1000 iterations after"
+HALF = 0.5          # a curve has risen when above this fraction of its final level (or 10 %)
+GRAIN = 100.0       # resampling step for coarse curves (the paper's bin)
+
+
+def _validate(iterations, hand, stick, obj) -> tuple[np.ndarray, ...]:
+    arrays = []
+    for name, a in (("iterations", iterations), ("hand", hand), ("stick", stick), ("object", obj)):
+        a = np.asarray(a, dtype=float)
+        if a.ndim != 1:
+            raise ValueError(f"overlapping_waves: {name} must be 1-D, got shape {a.shape}")
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"overlapping_waves: {name} contains NaN or infinite values")
+        arrays.append(a)
+    x = arrays[0]
+    if len({a.shape[0] for a in arrays}) != 1:
+        raise ValueError("overlapping_waves: iterations, hand, stick and object must have equal "
+                         f"lengths, got {[a.shape[0] for a in arrays]}")
+    if x.shape[0] < 2:
+        raise ValueError("overlapping_waves: need at least 2 points")
+    if np.any(np.diff(x) <= 0):
+        raise ValueError("overlapping_waves: iterations must be strictly increasing")
+    for name, a in zip(("hand", "stick", "object"), arrays[1:]):
+        if a.min() < 0.0 or a.max() > 100.0:
+            raise ValueError(f"overlapping_waves: {name} must be percentages in [0, 100], "
+                             f"got range [{a.min():g}, {a.max():g}]")
+    return tuple(arrays)
+
+
+def window_means(iterations: np.ndarray, curve: np.ndarray, window: float = WINDOW) -> tuple[np.ndarray, np.ndarray]:
+    """Means of a curve over consecutive windows of ``window`` iterations from its first
+    point, whatever its resolution: coarse curves are first interpolated to 100-iteration
+    steps, fine ones are averaged as they are. Returns (window centres, means)."""
+    x = np.asarray(iterations, dtype=float)
+    y = np.asarray(curve, dtype=float)
+    grain = min(GRAIN, float(np.median(np.diff(x))))
+    grid = np.arange(x[0], x[-1] + grain * 1e-6, grain)
+    values = np.interp(grid, x, y)
+    per = max(1, int(round(window / grain)))
+    k = grid.shape[0] // per
+    if k == 0:
+        return np.zeros(0), np.zeros(0)
+    centres = grid[: k * per].reshape(k, per).mean(axis=1)
+    return centres, values[: k * per].reshape(k, per).mean(axis=1)
+
+
+def criteria(iterations, hand, stick, object, *, window: float = WINDOW, step: float = STEP,
+             half_level: float = HALF) -> dict:
+    """Each criterion of the rule and what it was computed from (for reports and checks).
+    The keyword parameters exist for the calibration's robustness checks only."""
+    x, _, s, o = _validate(iterations, hand, stick, object)
+    t, ms = window_means(x, s, window)
+    _, mo = window_means(x, o, window)
+    n = t.shape[0]
+    out = {"windows": int(n), "long_enough": n >= 2}
+    if n < 2:
+        out.update(levels=False, order=False, smooth=False, valid=False)
+        return out
+    half = n // 2
+    level_s, level_o = float(np.median(ms[half:])), float(np.median(mo[half:]))
+
+    def rise(m, level):
+        above = np.flatnonzero(m > min(RISE, half_level * level))
+        return int(above[0]) if above.size else None
+
+    ks, ko = rise(ms, level_s), rise(mo, level_o)
+    out["stick_level"], out["object_level"] = level_s, level_o
+    out["stick_rise"] = None if ks is None else float(t[ks])
+    out["object_rise"] = None if ko is None else float(t[ko])
+    out["levels"] = level_s > RISE and level_o > RISE
+    out["order"] = ks is not None and ko is not None and t[ko] - t[ks] >= GAP
+    steps = [np.abs(np.diff(ms[ks:])) if ks is not None else np.zeros(0),
+             np.abs(np.diff(mo[ko:])) if ko is not None else np.zeros(0)]
+    out["largest_step"] = float(max((st.max() for st in steps if st.size), default=0.0))
+    out["smooth"] = out["largest_step"] < step
+    out["valid"] = bool(out["levels"] and out["order"] and out["smooth"])
+    return out
+
+
+def overlapping_waves(iterations, hand, stick, object) -> bool:
+    """Whether behaviour curves (percentages, any resolution) meet the paper's
+    overlapping-waves criteria; see the module docstring for the rule."""
+    return bool(criteria(iterations, hand, stick, object)["valid"])
+
+
+def fill_hidden(hand: np.ndarray, stick: np.ndarray, obj: np.ndarray,
+                iterations: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Complete digitised curves whose hidden parts are NaN (the reference data).
+
+    Where one curve is hidden it is 100 minus the other two. Where two are hidden (under
+    the legend, or near 0 under the axis), stick and object are interpolated in time
+    from their own visible points and hand is their complement. Values are clipped to
+    [0, 100] (the digitised curves do not sum to exactly 100).
+    """
+    X = np.stack([np.asarray(c, dtype=float).copy() for c in (hand, stick, obj)])
+    x = np.asarray(iterations, dtype=float)
+    hidden = np.isnan(X)
+    one = hidden.sum(axis=0) == 1
+    for k in range(3):
+        where = hidden[k] & one
+        X[k, where] = 100.0 - np.nansum(np.delete(X, k, axis=0)[:, where], axis=0)
+    for k in (1, 2):
+        where = np.isnan(X[k])
+        if where.all():
+            X[k] = 0.0
+        elif where.any():
+            X[k, where] = np.interp(x[where], x[~where], X[k, ~where])
+    where = np.isnan(X[0])
+    X[0, where] = 100.0 - X[1, where] - X[2, where]
+    X = np.clip(X, 0.0, 100.0)
+    return X[0], X[1], X[2]

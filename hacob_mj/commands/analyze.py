@@ -1,0 +1,31 @@
+"""``hacob-mj analyze RUN_DIR [--out DIR]``: the paper's measures, tests and figures for
+every trial file under RUN_DIR (report.md, report.json, fig*.png/pdf)."""
+from __future__ import annotations
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("analyze", help="measures, statistics and figures of the trials under a run directory")
+    p.add_argument("run_dir", metavar="RUN_DIR", help="directory searched recursively for trial-*.npz")
+    p.add_argument("--out", metavar="DIR", help="where to write the report and figures (default: RUN_DIR)")
+    p.add_argument("--skip-bad", action="store_true",
+                   help="analyse the readable trials and list unreadable or incomplete ones in the report "
+                        "(default: refuse, naming them)")
+    p.set_defaults(func=main)
+
+
+def main(args) -> int:
+    from ..analysis.report import analyze
+    from pathlib import Path
+
+    report = analyze(args.run_dir, args.out, skip_bad=args.skip_bad)
+    out = Path(args.out or args.run_dir)
+    print(f"{'condition':<14} {'trials':>6} {'waves':>6} {'abrupt':>7}  late hand/stick/object %")
+    for name, c in report["conditions"].items():
+        late = c["behaviour_late_pct"]
+        print(f"{name:<14} {c['trials']:>6} {c['waves_valid']:>6} {c['abrupt_changes_median']:>7g}  "
+              f"{late['hand']:.1f}/{late['stick']:.1f}/{late['object']:.1f}")
+    for bad in report.get("skipped", []):
+        print(f"skipped: {bad}")
+    print(f"wrote {out / 'report.md'}, {out / 'report.json'} and "
+          f"{sum(len(v) for v in report['figures'].values())} figure files")
+    return 0

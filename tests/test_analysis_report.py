@@ -1,0 +1,101 @@
+"""``analyze`` and ``hacob-mj analyze`` end to end on hand-built trial files."""
+import json
+
+import numpy as np
+import pytest
+
+from hacob_mj import cli
+from hacob_mj.analysis import analyze
+from hacob_mj.analysis.synthetic import synthetic_log, waves_codes
+
+CONDITIONS = ("F-RmB", "F-RGB", "H-RMB", "H-P-AMB", "H-GR-AMB", "H-P-AMB-CTC")
+FIGURES = ("fig3_interests", "fig4_behaviours", "fig5_exploration", "fig6_tool_choice", "exploration_curves")
+N = 12_100
+
+
+def write_suite(root, conditions=CONDITIONS, seeds=(0, 1, 2), n=N):
+    rng = np.random.default_rng(7)
+    for ci, cond in enumerate(conditions):
+        for seed in seeds:
+            hier = cond.startswith("H-")
+            codes = waves_codes(n, 1500, 5000 + 100 * seed, seed=seed) if hier else np.zeros(n, int)
+            scale = 0.1 * (ci + 1)      # wider spread of hand positions in later conditions
+            pos = {"hand": rng.uniform(-2, 2, (n, 2)) * scale}
+            k = 200 if hier else 0
+            tools = (np.sort(rng.integers(100, n, k)), rng.uniform(-2, 2, (k, 2)), rng.choice([3, 6], k))
+            synthetic_log(codes, condition=cond, seed=seed, positions=pos, tool_choices=tools,
+                          boxes=np.where(rng.uniform(size=n) < 0.002, rng.integers(1, 11, n), 0)
+                          ).save(root / cond / f"trial-{seed:04d}.npz")
+    return root
+
+
+@pytest.fixture(scope="module")
+def suite(tmp_path_factory):
+    root = write_suite(tmp_path_factory.mktemp("suite"))
+    (root / "manifest.json").write_text("{}")
+    (root / "H-RMB" / "trial-0000.timing.json").write_text('{"wall_time_s": 1}')
+    return root
+
+
+def test_analyze_writes_every_file_with_the_documented_shape(suite, tmp_path):
+    report = analyze(suite, tmp_path / "out")
+    out = tmp_path / "out"
+    for name in FIGURES:
+        assert (out / f"{name}.png").stat().st_size > 10_000 and (out / f"{name}.pdf").exists()
+    on_disk = json.loads((out / "report.json").read_text())
+    assert set(on_disk["conditions"]) == set(CONDITIONS)
+    assert list(report["conditions"]) == list(CONDITIONS)        # the paper's order
+    for cond, c in on_disk["conditions"].items():
+        assert c["trials"] == 3 and c["iterations"] == N - 100
+        assert set(c["exploration"]) == {"hand", "stick_1", "stick_2", "object", "box"}
+        for q in c["exploration"].values():
+            assert set(q) >= {"median", "q1", "q3"} and q["q1"] <= q["median"] <= q["q3"]
+        assert isinstance(c["waves_valid"], int) and isinstance(c["abrupt_changes_median"], float)
+        assert set(c["behaviour_late_pct"]) == {"hand", "stick", "object"}
+        assert abs(sum(c["behaviour_late_pct"].values()) - 100) < 1e-6
+    # known answers of the hand-built trials
+    assert on_disk["conditions"]["F-RmB"]["waves_valid"] == 0
+    assert on_disk["conditions"]["H-P-AMB"]["waves_valid"] == 3
+    assert on_disk["conditions"]["F-RGB"]["behaviour_late_pct"]["hand"] == 100.0
+    hand = [on_disk["conditions"][c]["exploration"]["hand"]["median"] for c in CONDITIONS]
+    assert hand == sorted(hand)
+    tests = on_disk["tests"]
+    assert len(tests) == 15 * 6 and set(tests[0]) >= {"measure", "a", "b", "u", "p", "stars"}
+    t = next(t for t in tests if t["measure"] == "hand" and {t["a"], t["b"]} == {"F-RmB", "H-P-AMB-CTC"})
+    assert t["u"] in (0.0, 9.0) and t["stars"] == ("*" if t["p"] < 0.05 else "")
+    md = (out / "report.md").read_text()
+    assert "| H-P-AMB-CTC | 3 | 3 | 100 | 79 |" in md and "Fig. 5" in md
+    assert not (suite / "report.json").exists()        # --out respected
+
+
+def test_cli_writes_into_the_run_directory(suite, capsys):
+    assert cli.main(["analyze", str(suite)]) == 0
+    assert (suite / "report.md").exists() and (suite / "fig4_behaviours.png").exists()
+    assert "H-GR-AMB" in capsys.readouterr().out
+
+
+def test_different_lengths_are_refused_naming_the_files(tmp_path):
+    write_suite(tmp_path, ("H-RMB",), seeds=(0,), n=3100)
+    write_suite(tmp_path, ("F-RGB",), seeds=(0,), n=4100)
+    with pytest.raises(ValueError, match=r"different lengths.*\n.*H-RMB/trial-0000.npz"):
+        analyze(tmp_path)
+    assert cli.main(["analyze", str(tmp_path)]) == 2
+
+
+def test_bad_files_are_reported_by_name(tmp_path, capsys):
+    write_suite(tmp_path, ("H-RMB", "F-RGB"), seeds=(0, 1), n=2100)
+    data = (tmp_path / "H-RMB" / "trial-0001.npz").read_bytes()
+    (tmp_path / "H-RMB" / "trial-0001.npz").write_bytes(data[:200])
+    log = synthetic_log(np.zeros(2100, int), condition="F-RGB", seed=5)
+    log.meta["complete"] = False
+    log.save(tmp_path / "F-RGB" / "trial-0005.npz")
+    with pytest.raises(ValueError, match=r"2 trial file\(s\).*\n.*trial-0005.npz.*incomplete\n.*trial-0001.npz.*unreadable"):
+        analyze(tmp_path)
+    report = analyze(tmp_path, skip_bad=True)
+    assert report["conditions"]["H-RMB"]["trials"] == 1 and len(report["skipped"]) == 2
+    assert "trial-0005.npz" in (tmp_path / "report.md").read_text()
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(ValueError, match="no trial files"):
+        analyze(tmp_path / "empty")
+    with pytest.raises(FileNotFoundError, match="does not exist"):
+        analyze(tmp_path / "missing")
