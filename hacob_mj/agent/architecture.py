@@ -32,12 +32,18 @@ class Plan:
     goal: np.ndarray | None            # in the babbling module's output space
     learners: tuple[int, ...]          # positions of the modules that learn the episode
     tools: tuple = ()                  # (chooser position, goal in its input space, chosen position)
+    chain: tuple = ()                  # (position, goal it was asked), babbling module first
 
 
 class Learner:
     def __init__(self, spec: WorldSpec, condition: Condition):
         self.spec = spec
         self.condition = condition
+        for mod in spec.hierarchy:
+            for space in (mod.input, mod.output):
+                if space != MOTOR and space not in spec.spaces:
+                    raise ValueError(f"module {mod.number} ({mod.name}): unknown space {space!r}; "
+                                     f"world {spec.name!r} has {', '.join(spec.spaces)}")
         if condition.architecture == "flat":
             sl = slice(0, spec.sensory_dim)
             self.modules = [build_module(spec, FLAT, sl, spec.sensory_low, spec.sensory_high, condition)]
@@ -86,6 +92,13 @@ class Learner:
     def n_modules(self) -> int:
         return len(self.modules)
 
+    def position(self, number: int) -> int:
+        """Position in ``modules`` of the module numbered ``number`` (DESIGN.md numbering)."""
+        for i, mod in enumerate(self.modules):
+            if mod.number == number:
+                return i
+        raise KeyError(f"no module {number}; modules: {', '.join(str(int(n)) for n in self.numbers)}")
+
     def interests(self) -> np.ndarray:
         return np.array([mod.interest.interest for mod in self.modules])
 
@@ -122,13 +135,15 @@ class Learner:
         weights = np.array([self.modules[j].interest.interest for j in kids])
         return kids[choice.proportional(weights, c.ctc_epsilon, rng)]
 
-    def plan(self, rng: np.random.Generator) -> Plan:
+    def plan(self, rng: np.random.Generator, module: int | None = None) -> Plan:
+        """Choose the babbling module (or use position ``module``) and its goal, and infer
+        down the chain to the motor parameters."""
         if self.condition.motor_babbling:
             return Plan(self.random_motor(rng), 0, None, ())
-        k = self.choose_module(rng)
+        k = self.choose_module(rng) if module is None else int(module)
         mod = self.modules[k]
         goal = mod.interest.sample(rng)
-        chain, tools, x = [k], [], goal
+        chain, tools, x, asked = [k], [], goal, [(k, goal)]
         while True:
             x_in = mod.sm.inverse(x, rng)
             if mod.is_motor:
@@ -139,9 +154,10 @@ class Learner:
                 j = self.choose_child(mod, x_in, rng)
                 tools.append((chain[-1], x_in, j))
             chain.append(j)
+            asked.append((j, x_in))
             mod, x = self.modules[j], x_in
         learners = tuple(sorted(set(chain) | self.modules[k].ancestors))
-        return Plan(x_in, k, goal, learners, tuple(tools))
+        return Plan(x_in, k, goal, learners, tuple(tools), tuple(asked))
 
     def learn(self, plan: Plan, m: np.ndarray, s: np.ndarray) -> None:
         for j in plan.learners:

@@ -1,0 +1,74 @@
+"""The six conditions, DESIGN's constants as defaults, and override validation."""
+import dataclasses
+
+import pytest
+
+from hacob_mj.agent.conditions import CONDITIONS, Condition, make_condition
+
+
+def test_the_six_conditions_of_the_paper():
+    assert list(CONDITIONS) == ["F-RmB", "F-RGB", "H-RMB", "H-P-AMB", "H-GR-AMB", "H-P-AMB-CTC"]
+    table = {name: (c.architecture, c.motor_babbling, c.model_babbling, c.tool_choice)
+             for name, c in CONDITIONS.items()}
+    assert table["F-RmB"][:2] == ("flat", True)
+    assert table["F-RGB"][:2] == ("flat", False)
+    assert table["H-RMB"] == ("hierarchical", False, "random", "competence")
+    assert table["H-P-AMB"] == ("hierarchical", False, "proportional", "competence")
+    assert table["H-GR-AMB"] == ("hierarchical", False, "greedy", "competence")
+    assert table["H-P-AMB-CTC"] == ("hierarchical", False, "proportional", "curiosity")
+
+
+def test_design_constants_are_the_defaults():
+    for c in CONDITIONS.values():
+        assert (c.noise_ratio, c.k, c.competence_window, c.interest_rate, c.epsilon,
+                c.ctc_uniform_probability, c.ctc_epsilon, c.bootstrap, c.competence_floor,
+                c.tie_rule) == (0.01, 20, 200, 200, 0.1, 0.1, 0.1, 100, 0.1, "random")
+
+
+def test_overrides_replace_fields_and_keep_types():
+    c = make_condition("H-P-AMB", {"tie_rule": "first", "epsilon": 0, "k": 10, "bootstrap": 0})
+    assert (c.tie_rule, c.epsilon, c.k, c.bootstrap, c.name) == ("first", 0.0, 10, 0, "H-P-AMB")
+    assert isinstance(c.epsilon, float)
+    assert make_condition("F-RGB") == CONDITIONS["F-RGB"]
+    assert make_condition("F-RGB", {}) == CONDITIONS["F-RGB"]
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        c.k = 3
+
+
+def test_unknown_condition_lists_the_known_ones():
+    with pytest.raises(KeyError, match="H-P-AMB-CTC"):
+        make_condition("H-AMB")
+
+
+@pytest.mark.parametrize("overrides,match", [
+    ({"noise": 0.02}, "unknown condition field 'noise'"),
+    ({"k": 2.5}, "'k' must be an integer"),
+    ({"k": True}, "'k' must be an integer"),
+    ({"k": 0}, "'k' must be at least 1"),
+    ({"epsilon": "0.1"}, "'epsilon' must be a number"),
+    ({"epsilon": 1.5}, "'epsilon' is a probability"),
+    ({"ctc_uniform_probability": -0.1}, "'ctc_uniform_probability' is a probability"),
+    ({"tie_rule": "last"}, "'tie_rule' must be one of random, first"),
+    ({"model_babbling": "softmax"}, "'model_babbling'"),
+    ({"architecture": "deep"}, "'architecture'"),
+    ({"tool_choice": "best"}, "'tool_choice'"),
+    ({"motor_babbling": 1}, "'motor_babbling' must be true or false"),
+    ({"motor_babbling": True}, "needs architecture 'flat'"),
+    ({"bootstrap": -1}, "'bootstrap' must be >= 0"),
+    ({"noise_ratio": float("nan")}, "'noise_ratio' must be finite"),
+    ({"competence_floor": -0.1}, "'competence_floor'"),
+    ({"name": "X"}, "'name' cannot be overridden"),
+])
+def test_bad_overrides_name_the_key(overrides, match):
+    with pytest.raises(ValueError, match=match):
+        make_condition("H-P-AMB", overrides)
+
+
+def test_overrides_must_be_a_table():
+    with pytest.raises(ValueError, match="table"):
+        make_condition("H-P-AMB", [("k", 3)])
+
+
+def test_direct_construction_is_validated():
+    with pytest.raises(ValueError, match="interest_rate"):
+        Condition("mine", interest_rate=0)

@@ -1,0 +1,88 @@
+"""The incremental index gives exactly the brute-force answers, ties included."""
+import numpy as np
+import pytest
+
+from hacob_mj.agent import nn_index
+from hacob_mj.agent.nn_index import ExactIndex, sqdist
+
+
+def brute_nearest(points, x):
+    d = sqdist(points, x)
+    return np.flatnonzero(d == d.min()), d.min()
+
+
+def brute_knn(points, x, k):
+    d = sqdist(points, x)
+    return np.lexsort((np.arange(len(points)), d))[:k]
+
+
+def grid_data(rng, n, dim):
+    # integer coordinates: many exact duplicates, and queries at half-integers are
+    # exactly equidistant from several distinct points
+    return rng.integers(0, 4, size=(n, dim)).astype(float)
+
+
+@pytest.mark.parametrize("dim", [2, 6, 9, 25])
+@pytest.mark.parametrize("use_tree", [True, False])
+def test_nearest_matches_brute_force_while_growing(dim, use_tree):
+    rng = np.random.default_rng(dim)
+    index = ExactIndex(dim, use_tree=use_tree, capacity=4)
+    cont = rng.normal(size=(1500, dim))
+    grid = grid_data(rng, 1500, dim)
+    data = np.where(rng.random(1500)[:, None] < 0.5, cont, grid)
+    checked_ties = 0
+    for i, p in enumerate(data):
+        index.add(p)
+        if i % 37 == 0 or i > 1400:
+            for q in (rng.normal(size=dim) * 3, rng.integers(0, 4, dim) + 0.5,
+                      data[rng.integers(i + 1)], rng.uniform(-50, 50, dim)):
+                ids, d = index.nearest(q)
+                want, dmin = brute_nearest(data[: i + 1], q)
+                assert np.array_equal(ids, want)
+                assert d == dmin
+                checked_ties += len(want) > 1
+    assert checked_ties > 20                      # the exact-tie path was exercised
+    assert not use_tree or index._tree is not None  # and the tree was built
+
+
+@pytest.mark.parametrize("dim", [2, 9])
+@pytest.mark.parametrize("use_tree", [True, False])
+def test_knn_matches_brute_force(dim, use_tree):
+    rng = np.random.default_rng(1)
+    data = np.vstack([rng.uniform(-1, 1, (1200, dim)), grid_data(rng, 600, dim)])
+    rng.shuffle(data)
+    index = ExactIndex(dim, use_tree=use_tree)
+    for i, p in enumerate(data):
+        index.add(p)
+        if i in (0, 5, 19, 20, 21, 300, 1000, 1799):
+            for _ in range(5):
+                q = rng.uniform(-1.5, 3.5, dim)
+                for k in (1, 20):
+                    assert np.array_equal(index.knn(q, k), brute_knn(data[: i + 1], q, k))
+            q = rng.integers(0, 4, dim) + 0.5       # ties at the k-th neighbour
+            assert np.array_equal(index.knn(q, 20), brute_knn(data[: i + 1], q, 20))
+
+
+def test_all_identical_points_are_all_returned():
+    index = ExactIndex(3)
+    for _ in range(700):
+        index.add(np.array([0.0, 1.2, -0.0]))
+    ids, d = index.nearest(np.array([5.0, 5.0, 5.0]))
+    assert np.array_equal(ids, np.arange(700))
+    assert d == pytest.approx(25 + 3.8**2 + 25)
+
+
+def test_empty_index_and_bad_shapes():
+    index = ExactIndex(2)
+    ids, d = index.nearest([0.0, 0.0])
+    assert ids.size == 0 and d == float("inf")
+    assert index.knn([0.0, 0.0], 20).size == 0
+    with pytest.raises(ValueError, match="shape"):
+        index.add([1.0, 2.0, 3.0])
+    with pytest.raises(ValueError, match="dimension"):
+        ExactIndex(0)
+
+
+def test_default_method_by_dimension():
+    assert ExactIndex(nn_index.TREE_MAX_DIM).use_tree
+    assert not ExactIndex(nn_index.TREE_MAX_DIM + 1).use_tree

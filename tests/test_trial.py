@@ -1,0 +1,113 @@
+"""run_trial and ``hacob-mj trial``: the file, determinism, every condition on both worlds."""
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+
+import hacob_mj
+from hacob_mj import envs
+from hacob_mj.agent.conditions import CONDITIONS, make_condition
+from hacob_mj.cli import main as cli
+from hacob_mj.experiment import log as L
+
+KIN = "planar_tools_kinematic"
+
+
+def test_file_contents_and_no_wall_time_inside(tmp_path):
+    trial = hacob_mj.run_trial(KIN, "H-P-AMB", 200, 7)
+    path = trial.save(tmp_path / "t.npz")
+    log = L.load(path)
+    assert log.n == 300 and log.m.shape == (300, 12) and log.s.shape == (300, 25)
+    assert log.m.dtype == np.float32 and log.interests.shape == (300, 6)
+    assert (log.babbling_module[:100] == -1).all() and set(log.babbling_module[100:]) <= set(range(1, 7))
+    assert (log.interests[:100] == 0).all()
+    meta = log.meta
+    assert {k: meta[k] for k in ("env", "condition", "seed", "iterations", "bootstrap")} == \
+        {"env": KIN, "condition": "H-P-AMB", "seed": 7, "iterations": 200, "bootstrap": 100}
+    assert meta["config"] == dataclasses.asdict(make_condition("H-P-AMB"))
+    assert meta["version"] == hacob_mj.__version__ and meta["modules"] == [1, 2, 3, 4, 5, 6]
+    assert not any("time" in key for key in meta)
+    timing = json.loads(L.timing_path(path).read_text())
+    assert timing["wall_time_s"] == pytest.approx(trial.wall_time_s)
+    # the log replays: what was executed gave what was seen
+    world = envs.load(KIN)
+    assert np.allclose(world.execute_batch(log.m.astype(float)), log.s, atol=1e-5)
+
+
+def test_tool_events_and_interest_columns():
+    log = hacob_mj.run_trial(KIN, "H-P-AMB", 400, 1).log
+    four = np.flatnonzero(log.babbling_module == 4)
+    assert np.array_equal(log.tool_iteration, four) and len(four) > 10
+    assert set(log.tool_choice) <= {3, 6} and log.tool_goal.shape == (len(four), 2)
+    for t, goal in zip(log.tool_iteration, log.tool_goal):
+        # module 4 asks for an object position it has seen (its stored input)
+        assert (log.s[:t, 21:23] == goal).all(1).any()
+    # only the babbling module's interest moves
+    change = np.diff(log.interests[99:], axis=0) != 0
+    bab = log.babbling_module[100:]
+    assert all(set(np.flatnonzero(row) + 1) <= {b} for row, b in zip(change, bab))
+
+
+def test_same_inputs_same_bytes_other_seed_differs(tmp_path):
+    a = hacob_mj.run_trial(KIN, "H-P-AMB-CTC", 150, 3).save(tmp_path / "a.npz").read_bytes()
+    b = hacob_mj.run_trial(KIN, "H-P-AMB-CTC", 150, 3).save(tmp_path / "b.npz").read_bytes()
+    c = hacob_mj.run_trial(KIN, "H-P-AMB-CTC", 150, 4).log
+    assert a == b
+    assert not np.array_equal(L.load(tmp_path / "a.npz").m, c.m)
+
+
+def test_overrides_and_condition_objects():
+    base = make_condition("H-GR-AMB")
+    t1 = hacob_mj.run_trial(KIN, base, 50, 0, overrides={"bootstrap": 20, "tie_rule": "first"}).log
+    t2 = hacob_mj.run_trial(KIN, "H-GR-AMB", 50, 0, overrides={"bootstrap": 20, "tie_rule": "first"}).log
+    assert t1.n == 70 and np.array_equal(t1.m, t2.m) and t1.meta == t2.meta
+    assert t1.meta["config"]["tie_rule"] == "first" and t1.meta["bootstrap"] == 20
+
+
+def test_bad_arguments():
+    with pytest.raises(ValueError, match="iterations"):
+        hacob_mj.run_trial(KIN, "H-P-AMB", -1, 0)
+    with pytest.raises(ValueError, match="seed"):
+        hacob_mj.run_trial(KIN, "H-P-AMB", 1, 1.5)
+    with pytest.raises(KeyError, match="known worlds"):
+        hacob_mj.run_trial("nowhere", "H-P-AMB", 1, 0)
+    with pytest.raises(KeyError, match="known conditions"):
+        hacob_mj.run_trial(KIN, "H-XX", 1, 0)
+    with pytest.raises(ValueError, match="condition"):
+        hacob_mj.run_trial(KIN, 3, 1, 0)
+    with pytest.raises(ValueError, match="unknown condition field"):
+        hacob_mj.run_trial(KIN, "H-P-AMB", 1, 0, overrides={"eps": 0.2})
+
+
+def test_progress_callback_and_bar(capsys):
+    calls = []
+    hacob_mj.run_trial(KIN, "F-RmB", 150, 0, progress=True, on_progress=lambda d, n: calls.append((d, n)))
+    assert calls == [(100, 250), (200, 250), (250, 250)]
+    assert "250/250" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("env,iterations", [(KIN, 150), ("planar_tools", 60)])
+@pytest.mark.parametrize("condition", list(CONDITIONS))
+def test_every_condition_on_both_worlds(env, iterations, condition):
+    log = hacob_mj.run_trial(env, condition, iterations, 2).log
+    flat = condition.startswith("F-")
+    assert log.n == 100 + iterations and log.interests.shape[1] == (1 if flat else 6)
+    assert np.isfinite(log.s).all() and np.abs(log.m).max() <= 1
+    assert set(log.babbling_module[100:]) <= ({1} if flat else set(range(1, 7)))
+    assert (len(log.tool_iteration) > 0) == (not flat)
+    if condition != "F-RmB":
+        assert log.interests[-1].max() > 0
+
+
+def test_cli_trial(tmp_path, capsys):
+    out = tmp_path / "runs" / "trial-7.npz"
+    rc = cli(["trial", "--env", KIN, "--condition", "H-P-AMB", "--iterations", "30", "--seed", "7",
+              "--out", str(out), "--set", "tie_rule=first", "--set", "epsilon=0.2", "--no-progress"])
+    assert rc == 0 and L.is_complete(out)
+    meta = L.load(out).meta
+    assert meta["config"]["tie_rule"] == "first" and meta["config"]["epsilon"] == 0.2
+    assert L.timing_path(out).exists()
+    rc = cli(["trial", "--env", KIN, "--condition", "H-P-AMB", "--iterations", "3",
+              "--out", str(tmp_path / "x.npz"), "--set", "k=zero", "--no-progress"])
+    assert rc == 2 and "'k' must be an integer" in capsys.readouterr().err
