@@ -6,6 +6,13 @@ function of its inputs), ``DIR/<label>/trial-<seed>.timing.json`` (wall time, ho
 ``DIR/manifest.json`` (the plan and each trial's status, rewritten atomically as trials
 finish).
 
+The manifest (``hacob_mj_version``, ``suite``, ``source``, ``world``, ``iterations``,
+``seeds``, ``conditions``, ``executor``, ``workers``, ``started_at``, ``updated_at``,
+``finished``: every trial attempted; ``counts`` by status; ``trials``: per trial ``file``,
+``label``, ``condition``, ``seed``, ``status`` (pending, running, done, failed),
+``reused`` (complete from an earlier run), ``wall_time_s``, ``host``, ``error`` and
+``traceback``) is for people and tools that follow a run.
+
 Resume relies only on the trial files, never on the manifest: a trial is done when its
 file is complete (``log.is_complete``) and its meta says it is the planned trial (world,
 condition, seed, iterations, configuration). Files are only ever written whole (temp +
@@ -409,8 +416,11 @@ class _Tracker:
         self.bar = None
         if progress and todo:
             from tqdm import tqdm
+            # in a log file (not a terminal) one line every 30 s rather than a stream of them
+            interval = 0.5 if sys.stderr.isatty() else 30.0
             self.bar = tqdm(total=sum(t.episodes for t in todo), unit="it", unit_scale=True,
-                            desc=suite.name, dynamic_ncols=True, smoothing=0.1)
+                            desc=suite.name, dynamic_ncols=True, smoothing=0.1,
+                            mininterval=interval, maxinterval=max(10.0, interval))
             self._postfix()
         self.write(finished=False)
 
@@ -463,7 +473,8 @@ class _Tracker:
                 entry["status"] = "pending"
         if self.bar is not None:
             self.bar.close()
-        self.write(finished=True)
+        # finished: every planned trial was attempted (an interrupted run is not)
+        self.write(finished=all(e["status"] != "pending" for e in self.entries.values()))
 
 
 def run_suite(suite: Suite, out_dir: str | os.PathLike, *, workers: int | None = None,
