@@ -17,27 +17,31 @@
   grasp1/grasp2 hold a stick at the gripper, magnet1/magnet2 hold the ball on a magnet.
 
   Physics settings (ours to choose, DESIGN.md section 4), chosen for tracking and speed:
-  h = 0.01 s, 4 substeps per control step (custom numeric hacob_substeps), so a control
-  step lasts 0.04 s, the DMP dt. Semi-implicit Euler with every gain explicit, so that the
-  constraint solver predicts the arm's motion exactly as it is integrated (implicit
+  h = 0.04 / 3 s, 3 substeps per control step (custom numeric hacob_substeps), so a
+  control step lasts 0.04 s, the DMP dt (2 substeps lose the stick angle on fast turns:
+  the weld's rotation error is linearised; 4 cost 25 % more for no visible gain).
+  Semi-implicit Euler with every gain explicit, so that the constraint solver
+  predicts the arm's motion exactly as it is integrated (implicit
   damping plus welds to light bodies is unstable). Servos are deadbeat per substep:
   kp = A / h^2, kv = A / h with A the joint armature (1 for the arm, 0.01 per finger):
   with inertia exactly A the error to a new target is gone after one substep; the links,
   fingers, sticks and ball are light (masses 1e-5 to 1e-3) so that the true inertia is
   A (1 + eps) with eps ~ 1e-3 and the error still shrinks ~30x per substep. Welds use
   direct stiffness/damping (negative solref) k = 1/h^2, b = 1/h with impedance 0.9999:
-  deadbeat too. Measured against the kinematic model: hand samples within ~1e-6.
+  deadbeat too. Measured against the kinematic model: hand samples within ~1e-5, magnets
+  within ~2e-4 (tests/test_fidelity.py). No warm start (the solve is one Newton step) and no
+  island discovery (one island): both measured slightly faster.
   No gravity, no contacts (contype = conaffinity = 0 and the contact flag off).
 -->
 <mujoco model="planar_tools">
   <compiler angle="radian" autolimits="true"/>
 
-  <option timestep="0.01" gravity="0 0 0" integrator="Euler">
-    <flag contact="disable" frictionloss="disable" gravity="disable" spring="disable"/>
+  <option timestep="0.013333333333333334" gravity="0 0 0" integrator="Euler">
+    <flag contact="disable" frictionloss="disable" gravity="disable" spring="disable" island="disable" warmstart="disable"/>
   </option>
 
   <custom>
-    <numeric name="hacob_substeps" data="4"/>
+    <numeric name="hacob_substeps" data="3"/>
   </custom>
 
   <visual>
@@ -64,13 +68,13 @@
   <default>
     <geom contype="0" conaffinity="0" group="1"/>
     <site group="3" rgba="1 0 1 0.5"/>
-    <equality solref="-10000.0 -100.0" solimp="0.9999 0.9999 0.001 0.5 2"/>
+    <equality solref="-5625 -75" solimp="0.9999 0.9999 0.001 0.5 2"/>
     <default class="arm_joint">
       <joint type="hinge" axis="0 0 1" armature="1" range="-3.25 3.25" limited="false"/>
     </default>
     <default class="arm_servo">
       <general ctrlrange="-1 1" ctrllimited="true" biastype="affine"
-               gainprm="31415.926535897932" biasprm="0 -10000.0 -100.0"/>
+               gainprm="17671.458676442588" biasprm="0 -5625 -75"/>
     </default>
     <default class="finger">
       <joint type="slide" armature="0.01" range="0 0.04" limited="false"/>
@@ -78,7 +82,7 @@
     </default>
     <default class="finger_servo">
       <general ctrlrange="-1 1" ctrllimited="true" biastype="affine"
-               gainprm="2.0" biasprm="2.0 -100.0 -1.0"/>
+               gainprm="1.125" biasprm="1.125 -56.25 -0.75"/>
     </default>
     <default class="planar_x">
       <joint type="slide" axis="1 0 0"/>

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from math import dist
 
 import mujoco
 import numpy as np
@@ -107,9 +108,16 @@ class ToolRules:
             self._check_weld(self.grasp_weld[i], self.gripper_body, self.stick_body[i])
             self._check_weld(self.magnet_weld[i], self.stick_body[i], self.ball_body)
         self.welds = np.array(self.grasp_weld + self.magnet_weld)
-        self._grasp_r2 = config.grasp_radius ** 2
-        self._magnet_r2 = config.magnet_radius ** 2
+        self._grasp_r = config.grasp_radius
+        self._magnet_r = config.magnet_radius
         self._n = n
+        # row views into the data's arrays (MjData never reallocates them): the per-step
+        # checks then read positions without creating arrays
+        self._ctrl = data.ctrl
+        self._hand_pos = data.site_xpos[self.gripper_site]
+        self._handle_pos = [data.site_xpos[s] for s in self.handle_site]
+        self._magnet_pos = [data.site_xpos[s] for s in self.magnet_site]
+        self._ball_pos = data.xpos[self.ball_body]
         self.reset()
 
     def _check_weld(self, eq: int, body1: int, body2: int) -> None:
@@ -133,7 +141,7 @@ class ToolRules:
 
     def before_physics(self) -> None:
         """After the step's commands are written, before stepping: release on a change."""
-        state = 1.0 if self.data.ctrl[self.gripper_act] >= 0.0 else -1.0
+        state = 1.0 if self._ctrl[self.gripper_act] >= 0.0 else -1.0
         prev = self.gripper_state
         self.gripper_state = state
         self.closing = prev == 1.0 and state == -1.0
@@ -150,14 +158,9 @@ class ToolRules:
             self._magnets()
 
     # ---------------------------------------------------------------- the rules
-    def _dist2(self, a: np.ndarray, b: np.ndarray) -> float:
-        dx, dy, dz = a[0] - b[0], a[1] - b[1], a[2] - b[2]
-        return dx * dx + dy * dy + dz * dz
-
     def _grasp(self) -> None:
-        d = self.data
-        hand = d.site_xpos[self.gripper_site]
-        near = [self._dist2(d.site_xpos[self.handle_site[i]], hand) <= self._grasp_r2 for i in range(self._n)]
+        hand = self._hand_pos.tolist()
+        near = [dist(h.tolist(), hand) <= self._grasp_r for h in self._handle_pos]
         # decide from the positions of this step first, then move: grasping one stick
         # must not change whether the other one is within reach
         for i in range(self._n):
@@ -167,10 +170,9 @@ class ToolRules:
                 self.held[i] = True
 
     def _magnets(self) -> None:
-        d = self.data
-        ball = d.xpos[self.ball_body]
-        for i in range(self._n):
-            if self._dist2(d.site_xpos[self.magnet_site[i]], ball) <= self._magnet_r2:
+        ball = self._ball_pos.tolist()
+        for i, mag in enumerate(self._magnet_pos):
+            if dist(mag.tolist(), ball) <= self._magnet_r:
                 self.place_ball(i)
                 self._activate(self.magnet_weld[i])
                 self.caught_by = i

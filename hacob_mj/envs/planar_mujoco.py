@@ -63,7 +63,12 @@ def actuator_map(model: mujoco.MjModel, commands: dict[str, int] = ACTUATOR_COMM
 
 
 def check_warnings(data: mujoco.MjData, episode: int) -> None:
-    """Raise SimulationError if MuJoCo counted any warning or the state is not finite."""
+    """Raise SimulationError if MuJoCo counted any warning during the episode.
+
+    MuJoCo checks qpos, qvel and qacc for NaN, inf and huge values at every step and
+    counts a warning (then, by default, resets the state): a count is how instability
+    shows. Non-finite values left in the state are checked too.
+    """
     counts = data.warning.number
     if counts.any():
         w = int(np.flatnonzero(counts)[0])
@@ -71,8 +76,8 @@ def check_warnings(data: mujoco.MjData, episode: int) -> None:
             f"episode {episode}: MuJoCo warning {mujoco.mjtWarning(w).name} ({int(counts[w])} times, "
             f"last info {int(data.warning.lastinfo[w])}); the simulation is unstable, "
             f"refusing to return its outcome")
-    if not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all() and np.isfinite(data.qacc).all()):
-        raise SimulationError(f"episode {episode}: non-finite qpos/qvel/qacc")
+    if not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all()):
+        raise SimulationError(f"episode {episode}: non-finite qpos/qvel")
 
 
 class MujocoPlanarWorld(World):
@@ -92,7 +97,13 @@ class MujocoPlanarWorld(World):
         self._hand = mujoco.mj_name2id(m, obj.mjOBJ_SITE, rules.gripper_site)
         self._magnets = list(self.rules.magnet_site)
         self._ball = self.rules.ball_body
-        self._samples = frozenset(P.SAMPLE_STEPS)
+        self._sample_steps = tuple(P.SAMPLE_STEPS)
+        if self._sample_steps[-1] != N_STEPS - 1:
+            raise ValueError("the last sample must be the last step (the ball is read there)")
+        d = self.data
+        self._hand_pos = d.site_xpos[self._hand]          # row views, see ToolRules
+        self._mag_pos = [d.site_xpos[s] for s in self._magnets]
+        self._ball_pos = d.xpos[self._ball]
         # the eq_data the MJCF declared; welds rewrite it at activation, reset restores it
         self._eq_data0 = m.eq_data.copy()
 
@@ -111,34 +122,33 @@ class MujocoPlanarWorld(World):
 
     def _episode(self, ctrl_traj: np.ndarray, out: np.ndarray, episode: int) -> None:
         """Run one episode (ctrl_traj: (50, nu) actuator commands) and write the 25
-        unclipped outcome values into ``out``. The hot loop of the project."""
+        unclipped outcome values into ``out``. The hot loop of the project: per control
+        step one ctrl copy, two rule calls, one mj_step of all substeps, one
+        mj_kinematics so that the rules and the records see the positions after it."""
         model, data, rules = self.model, self.data, self.rules
         mujoco.mj_resetData(model, data)
         rules.reset()
         ctrl = data.ctrl
-        site_xpos = data.site_xpos
-        hand, mag1, mag2 = self._hand, self._magnets[0], self._magnets[1]
+        hand, mag1, mag2, ball = self._hand_pos, self._mag_pos[0], self._mag_pos[1], self._ball_pos
         nsub = self.substeps
         step, kinematics = mujoco.mj_step, mujoco.mj_kinematics
         before, after = rules.before_physics, rules.after_physics
-        k = 0
-        for t in range(N_STEPS):
-            ctrl[:] = ctrl_traj[t]
-            before()
-            step(model, data, nsub)
-            kinematics(model, data)
-            after()
-            if t in self._samples:
-                h, a, b = site_xpos[hand], site_xpos[mag1], site_xpos[mag2]
-                out[k] = h[0]
-                out[3 + k] = h[1]
-                out[6 + k] = rules.gripper_state
-                out[9 + k] = a[0]
-                out[12 + k] = a[1]
-                out[15 + k] = b[0]
-                out[18 + k] = b[1]
-                k += 1
-        ball = data.xpos[self._ball]
+        t = 0
+        for k, stop in enumerate(self._sample_steps):
+            while t <= stop:
+                ctrl[:] = ctrl_traj[t]
+                before()
+                step(model, data, nsub)
+                kinematics(model, data)
+                after()
+                t += 1
+            out[k] = hand[0]
+            out[3 + k] = hand[1]
+            out[6 + k] = rules.gripper_state
+            out[9 + k] = mag1[0]
+            out[12 + k] = mag1[1]
+            out[15 + k] = mag2[0]
+            out[18 + k] = mag2[1]
         out[21] = ball[0]
         out[22] = ball[1]
         check_warnings(data, episode)
