@@ -1,21 +1,41 @@
 """``hacob-mj list``: the worlds, the learner's conditions and the suites one can run."""
 from __future__ import annotations
 
+import textwrap
+
 
 def add_parser(sub) -> None:
     p = sub.add_parser("list", help="show worlds, conditions and suites")
     p.set_defaults(func=main)
 
 
-def _conditions() -> list[tuple[str, str]]:
+def _conditions() -> tuple[list[tuple[str, str]], str]:
+    """(name, what it is) per condition, and the overridable parameters with defaults."""
+    import dataclasses
     try:
-        from ..agent import conditions
+        from ..agent.conditions import CONDITIONS
     except ImportError as err:
-        return [("(learner not available)", str(err))]
-    describe = getattr(conditions, "describe", None)
-    if callable(describe):
-        return list(describe().items())
-    return [(name, "") for name in conditions.CONDITIONS]
+        return [("(learner not available)", str(err))], ""
+    rows = []
+    for name, c in CONDITIONS.items():
+        if c.architecture == "flat":
+            what = "flat, " + ("random motor babbling" if c.motor_babbling else "random goal babbling")
+        else:
+            what = (f"hierarchical, {c.model_babbling} model babbling, "
+                    f"tool choice by {c.tool_choice}")
+        rows.append((name, what))
+    conds = list(CONDITIONS.values())
+    shared, varying = [], []
+    for f in dataclasses.fields(conds[0]):
+        values = {repr(getattr(c, f.name)) for c in conds}
+        if f.name == "name":
+            continue
+        if len(values) == 1:
+            shared.append(f"{f.name}={values.pop()}")
+        else:
+            varying.append(f.name)
+    params = ", ".join(shared) + (f"; and the choices {', '.join(varying)}" if varying else "")
+    return rows, params
 
 
 def main(args) -> int:
@@ -26,8 +46,12 @@ def main(args) -> int:
     for name, text in envs.describe().items():
         print(f"  {name:24s} {text}")
     print("conditions:")
-    for name, text in _conditions():
+    rows, params = _conditions()
+    for name, text in rows:
         print(f"  {name:24s} {text}".rstrip())
+    if params:
+        print("  overridable parameters (defaults, the same in every condition):")
+        print(textwrap.fill(params, width=100, initial_indent="    ", subsequent_indent="    "))
     print("suites (hacob-mj run NAME, or a path to your own .toml):")
     for name in suite_names():
         try:
