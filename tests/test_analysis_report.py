@@ -99,3 +99,28 @@ def test_bad_files_are_reported_by_name(tmp_path, capsys):
         analyze(tmp_path / "empty")
     with pytest.raises(FileNotFoundError, match="does not exist"):
         analyze(tmp_path / "missing")
+
+
+def test_analyze_real_trials_of_all_six_conditions(tmp_path):
+    """Short real trials from the learner (kinematic world): every file, sane values."""
+    import hacob_mj
+
+    for cond in CONDITIONS:
+        for seed in (0, 1):
+            hacob_mj.run_trial("planar_tools_kinematic", cond, 400, seed).save(tmp_path / cond / f"trial-{seed}.npz")
+    report = analyze(tmp_path)
+    for name in FIGURES:
+        assert (tmp_path / f"{name}.png").exists() and (tmp_path / f"{name}.pdf").exists()
+    assert (tmp_path / "report.md").exists() and report["world"] == "planar_tools_kinematic"
+    for cond, c in report["conditions"].items():
+        assert c["trials"] == 2 and c["iterations"] == 400 and c["condition"] == cond
+        assert c["waves_valid"] == 0               # 500 episodes: too short to judge, rejected
+        assert 1 <= c["exploration"]["hand"]["median"] <= 500
+        late = c["behaviour_late_pct"]
+        assert late["hand"] > 50                    # random-ish movements rarely grasp a stick
+    flat = report["conditions"]["F-RmB"]["exploration"]
+    # random motor babbling: many hand cells, few stick cells (~1 % of episodes), the rest
+    # cell of each stick and of the ball always counts
+    assert flat["hand"]["median"] > 10 * flat["stick_1"]["median"] >= 10
+    assert flat["object"]["median"] >= 1
+    assert report["notes"] == []                   # Fig. 3 and Fig. 6 had what they need

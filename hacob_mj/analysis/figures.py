@@ -77,7 +77,7 @@ def fig3(trial, out: Path) -> list[str]:
     ax2.set_ylabel("y")
     ax2.set_title("Final ball positions")
     ax2.legend(fontsize=8, loc="lower left", frameon=False)
-    fig.suptitle(f"{trial.condition}, seed {trial.seed}")
+    fig.suptitle(f"{trial.condition}, seed {trial.seed} (of its condition, the trial that moved the ball most)", fontsize=10)
     return _save(fig, out, "fig3_interests")
 
 

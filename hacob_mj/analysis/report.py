@@ -49,6 +49,7 @@ def _condition_entry(trials: list[TrialSummary], run_dir: Path) -> dict:
     measures = list(trials[0].exploration)
     at = trials[0].exploration_at
     return {
+        "condition": trials[0].base_condition,
         "trials": len(trials),
         "iterations": trials[0].iterations,
         "bootstrap": trials[0].bootstrap,

@@ -3,7 +3,7 @@
 A trial log of the paper's scale holds 100 100 outcomes; a suite holds hundreds of them.
 Each file is read once and reduced to its measures (a few kilobytes); the bulky arrays
 that single-trial figures need (ball positions, tool choices, interests) are kept only
-for the trial with the lowest seed of each condition, the one those figures show.
+for one trial per condition, the one those figures show (``_detail_rank``).
 """
 from __future__ import annotations
 
@@ -29,7 +29,8 @@ CURVE_POINTS = 101   # exploration-vs-iterations checkpoints (0 %, 1 %, .., 100 
 class TrialSummary:
     path: Path
     env: str
-    condition: str
+    condition: str                 # the suite's label (the condition name unless relabelled)
+    base_condition: str            # the learner's condition name
     seed: int
     iterations: int
     bootstrap: int
@@ -68,7 +69,8 @@ def summarize(log: trial_log.TrialLog, path: Path, keep_detail: bool = False) ->
     iterations = int(meta.get("iterations", log.n))
     at = np.unique(np.linspace(0, log.n, CURVE_POINTS).round().astype(np.int64))
     summary = TrialSummary(
-        path=path, env=spec.name, condition=str(meta["condition"]), seed=int(meta.get("seed", -1)),
+        path=path, env=spec.name, condition=str(meta.get("label", meta["condition"])),
+        base_condition=str(meta["condition"]), seed=int(meta.get("seed", -1)),
         iterations=iterations, bootstrap=int(meta.get("bootstrap", 0)), n=log.n,
         centres=centres, pct=pct, abrupt_changes=trial_abrupt_changes(pct),
         waves=criteria(centres, *pct), exploration=exploration(s, spec),
@@ -85,6 +87,12 @@ def summarize(log: trial_log.TrialLog, path: Path, keep_detail: bool = False) ->
     return summary
 
 
+def _detail_rank(s: TrialSummary) -> tuple:
+    """The single-trial figures show the trial that moved the ball most (lowest seed on
+    ties): the paper's Fig. 3 and 6 illustrate object exploration and tool choice."""
+    return (-int(s.detail["object_moved"].sum()), s.seed, str(s.path))
+
+
 def load_summaries(files: list[Path], skip_bad: bool = False) -> tuple[list[TrialSummary], list[str]]:
     """Summaries of the readable trials and the names of the others (with why).
 
@@ -92,21 +100,20 @@ def load_summaries(files: list[Path], skip_bad: bool = False) -> tuple[list[Tria
     """
     summaries: list[TrialSummary] = []
     bad: list[str] = []
-    detail_seed: dict[str, int] = {}
+    best: dict[str, TrialSummary] = {}
     for path in files:
         try:
-            log = trial_log.load(path)
-            cond, seed = str(log.meta.get("condition")), int(log.meta.get("seed", -1))
-            keep = cond not in detail_seed or seed < detail_seed[cond]
-            summary = summarize(log, path, keep_detail=keep)
+            summary = summarize(trial_log.load(path), path, keep_detail=True)
         except (ValueError, KeyError) as err:
             bad.append(str(err.args[0] if err.args else err))
             continue
-        if keep:
-            for other in summaries:
-                if other.condition == cond:
-                    other.detail = {}
-            detail_seed[cond] = seed
+        held = best.get(summary.condition)
+        if held is None or _detail_rank(summary) < _detail_rank(held):
+            if held is not None:
+                held.detail = {}
+            best[summary.condition] = summary
+        else:
+            summary.detail = {}
         summaries.append(summary)
     if bad and not skip_bad:
         raise ValueError(f"{len(bad)} trial file(s) unreadable or incomplete:\n  " + "\n  ".join(bad))
