@@ -168,6 +168,7 @@ class ToolRules:
                 self.place_stick(i)
                 self._activate(self.grasp_weld[i])
                 self.held[i] = True
+                mujoco.mj_forward(self.model, self.data)
 
     def _magnets(self) -> None:
         ball = self._ball_pos.tolist()
@@ -176,15 +177,22 @@ class ToolRules:
                 self.place_ball(i)
                 self._activate(self.magnet_weld[i])
                 self.caught_by = i
+                mujoco.mj_forward(self.model, self.data)
                 return
 
     def release(self, i: int) -> None:
-        """Let go of stick ``i``: weld off, then stop it where it is."""
+        """Let go of stick ``i``: weld off, then stop it where it is.
+
+        ``mj_forward`` then refreshes what depends on the welds and velocities, so that a
+        split step (dm_control's ``mj_step2`` after ``mj_step1``) sees the change too."""
         self.data.eq_active[self.grasp_weld[i]] = 0
         self.held[i] = False
         self.stop_stick(i)
+        mujoco.mj_forward(self.model, self.data)
 
     # ---------------------------------------------------------------- overridable moves
+    # Each must leave the positions (xpos, xquat, site_xpos) up to date, e.g. with
+    # mj_kinematics: the weld then takes the new relative pose and mj_forward follows.
     def place_stick(self, i: int) -> None:
         """Put stick i's handle on the gripper site, its handle->magnet axis (the handle
         site's x axis) along the gripper site's x axis. Planar: rotate the stick's hinge
@@ -198,14 +206,14 @@ class ToolRules:
         mujoco.mj_kinematics(m, d)
         translate_body(m, d, self.stick_body[i], d.site_xpos[self.gripper_site] - d.site_xpos[self.handle_site[i]])
         d.qvel[self.stick_dofs[i]] = 0.0
-        mujoco.mj_forward(m, d)
+        mujoco.mj_kinematics(m, d)
 
     def place_ball(self, i: int) -> None:
         """Put the ball's centre on magnet i (translation only)."""
         m, d = self.model, self.data
         translate_body(m, d, self.ball_body, d.site_xpos[self.magnet_site[i]] - d.xpos[self.ball_body])
         d.qvel[self.ball_dofs] = 0.0
-        mujoco.mj_forward(m, d)
+        mujoco.mj_kinematics(m, d)
 
     def stop_stick(self, i: int) -> None:
         """A released stick stays where it is: zero its velocities (and the ball's, if its
