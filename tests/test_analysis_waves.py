@@ -84,3 +84,16 @@ def test_agreement_with_the_authors():
     # the flat conditions never show the pattern; H-GR-AMB's abrupt switches rarely pass
     assert result["conditions"]["F-RmB"]["accepted"] == result["conditions"]["F-RGB"]["accepted"] == 0
     assert result["conditions"]["H-GR-AMB"]["accepted"] < result["conditions"]["H-RMB"]["accepted"]
+
+
+def test_rule_is_not_fitted_to_the_sample():
+    """Window, step and half level chosen on one half of the trials (or on five
+    conditions) still agree with the authors on the other part."""
+    from hacob_mj.analysis.calibration import robustness
+
+    r = robustness(load_reference(DATA))
+    for split in r["splits"].values():
+        assert split["agreement"] >= 0.83
+    for name, c in r["leave_one_condition_out"].items():
+        assert abs(c["accepted"] - c["accepted_by_authors"]) <= 6, name
+    assert min(n["agreement"] for n in r["neighbours"] if n["step"] != 10.0) >= 0.83

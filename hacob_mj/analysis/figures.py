@@ -66,9 +66,10 @@ def fig3(trial, out: Path) -> list[str]:
     ax1.legend(fontsize=8, frameon=False)
     ax1.set_xlim(0, trial.n)
     obj, moved = d["object"], d["object_moved"]
-    ax2.scatter(obj[~moved, 0], obj[~moved, 1], s=4, c="0.6", lw=0, label="ball not moved")
-    ax2.scatter(obj[moved, 0], obj[moved, 1], s=2, c="#d4a017", lw=0, alpha=0.6,
-                label=f"ball moved ({int(moved.sum())})")
+    still = np.unique(obj[~moved], axis=0)      # thousands of copies of the rest position
+    ax2.scatter(still[:, 0], still[:, 1], s=6, c="0.5", lw=0, label="ball not moved")
+    ax2.scatter(obj[moved, 0], obj[moved, 1], s=2, c="#d4a017", lw=0, alpha=0.6, rasterized=True,
+                label=f"ball moved ({int(moved.sum())} iterations)")
     xmin, xmax, ymin, ymax = d["bounds"]
     ax2.set_xlim(xmin, xmax)
     ax2.set_ylim(ymin, ymax)
@@ -106,7 +107,8 @@ def fig4(groups, out: Path) -> list[str]:
                 half = 1.96 * stack[:, k].std(axis=0, ddof=1) / np.sqrt(len(trials))
                 ax.fill_between(typ.centres, mean[k] - half, mean[k] + half, color=COLOURS[cat],
                                 alpha=0.25, lw=0)
-        ax.set_title(f"mean of {len(trials)} trial(s), 95 % CI", fontsize=9)
+        ax.set_title(f"mean of {len(trials)} trials, 95 % CI" if len(trials) > 1 else "1 trial (no band)",
+                     fontsize=9)
         ax.set_xlabel("iterations")
         for row in (0, 1):
             axes[row, j].set_ylim(-2, 102)
@@ -163,7 +165,7 @@ def fig6(trials, out: Path) -> list[str]:
         for k in range(len(tools["options"])):
             sel = tool == k
             label = f"module {tools['options'][k]} ({'stick 1' if k == 0 else 'stick 2' if k == 1 else 'tool'})"
-            ax.scatter(goal[sel, 0], goal[sel, 1], s=3, lw=0, c=TOOL_COLOURS[k % 2], alpha=0.7,
+            ax.scatter(goal[sel, 0], goal[sel, 1], s=3, lw=0, c=TOOL_COLOURS[k % 2], alpha=0.7, rasterized=True,
                        label=f"{label}: {int(sel.sum())}")
         xmin, xmax, ymin, ymax = trial.detail["bounds"]
         ax.set_xlim(xmin, xmax)
