@@ -1,0 +1,191 @@
+"""The MuJoCo planar world: outcome layout, rest state, errors, MJCF dependence, determinism."""
+import re
+
+import mujoco
+import numpy as np
+import pytest
+
+from hacob_mj import envs
+from hacob_mj.envs import planar_spec as P
+from hacob_mj.envs.mujoco_rules import PLANAR_RULES, RuleConfig, StickNames, ToolRules
+from hacob_mj.envs.planar_mujoco import MujocoPlanarWorld, SimulationError
+from hacob_mj.paths import model_path
+
+
+@pytest.fixture(scope="module")
+def world():
+    return envs.load("planar_tools")
+
+
+@pytest.fixture(scope="module")
+def kinematic():
+    return envs.load("planar_tools_kinematic")
+
+
+def modified_mjcf(tmp_path, edit):
+    """A copy of the MJCF with ``edit(text) -> text`` applied."""
+    text = model_path("planar_tools.xml").read_text()
+    new = edit(text)
+    assert new != text, "the edit changed nothing"
+    path = tmp_path / "planar_tools_modified.xml"
+    path.write_text(new)
+    return path
+
+
+def test_model_loads_and_steps():
+    model = mujoco.MjModel.from_xml_path(str(model_path("planar_tools.xml")))
+    data = mujoco.MjData(model)
+    mujoco.mj_step(model, data, 10)
+    assert model.opt.gravity.tolist() == [0.0, 0.0, 0.0]
+    assert (model.geom_contype == 0).all() and (model.geom_conaffinity == 0).all()
+    assert not model.eq_active0.any() and model.neq == 4
+    assert mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, "top") >= 0
+    assert data.warning.number.sum() == 0
+
+
+def test_outcome_layout_matches_recorded_steps(world):
+    m = np.random.default_rng(3).uniform(-1, 1, 12)
+    rec = world.run_episode(m)
+    s = world.execute(m)
+    assert s.shape == (25,) and s.dtype == np.float64
+    np.testing.assert_array_equal(s, rec["outcome"])
+    k = list(P.SAMPLE_STEPS)
+    expected = np.concatenate([
+        rec["hand"][k, 0], rec["hand"][k, 1], rec["gripper"][k],
+        rec["magnets"][k, 0, 0], rec["magnets"][k, 0, 1], rec["magnets"][k, 1, 0], rec["magnets"][k, 1, 1],
+        rec["ball"][-1], *P.box_outcome(rec["ball"][-1][None]),
+    ])
+    np.testing.assert_allclose(s, np.clip(expected, P.SENSORY_LOW, P.SENSORY_HIGH), atol=0)
+    assert set(world.spaces) == {"hand", "stick1", "stick2", "object", "boxes"}
+    assert world.spaces["object"].slice == slice(21, 23)
+
+
+def test_run_episode_calls_on_step_each_control_step(world):
+    seen = []
+
+    def on_step(t, model, data):
+        assert model is world.model and data is world.data
+        seen.append((t, data.site_xpos[world.rules.gripper_site][:2].copy()))
+
+    rec = world.run_episode(np.zeros(12), on_step=on_step)
+    assert [t for t, _ in seen] == list(range(50))
+    np.testing.assert_array_equal(np.array([p for _, p in seen]), rec["hand"])
+
+
+def test_rest_outcome_equals_kinematic(world, kinematic):
+    # m = 0: zero weights and goals, so every command stays 0 (arm up, gripper open)
+    np.testing.assert_allclose(world.execute(np.zeros(12)), kinematic.execute(np.zeros(12)), atol=1e-12)
+    s = world.execute(np.zeros(12))
+    assert s[23] == 0 and s[24] == pytest.approx(0.2)   # ball at (0, 1.2): 0.2 from box 8's centre
+
+
+def test_bad_motor_input_raises(world):
+    with pytest.raises(ValueError, match="shape"):
+        world.execute(np.zeros(11))
+    with pytest.raises(ValueError, match="shape"):
+        world.execute(np.zeros((2, 12)))
+    with pytest.raises(ValueError, match="shape"):
+        world.execute_batch(np.zeros(12))
+    with pytest.raises(ValueError, match="finite"):
+        world.execute(np.full(12, np.nan))
+    bad = np.zeros((3, 12))
+    bad[2, 5] = np.inf
+    with pytest.raises(ValueError, match="finite"):
+        world.execute_batch(bad)
+    with pytest.raises(ValueError):
+        world.run_episode(np.zeros((1, 12)))
+
+
+def test_out_of_range_motor_input_is_clipped(world):
+    m = np.random.default_rng(4).uniform(-1, 1, 12)
+    big = m * 3.0
+    np.testing.assert_array_equal(world.execute(big), world.execute(np.clip(big, -1, 1)))
+
+
+def test_instability_raises_naming_episode_and_warning(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)     # MuJoCo writes its warnings to ./MUJOCO_LOG.TXT
+    # ten times the timestep with the same explicit gains: the deadbeat servos diverge
+    path = modified_mjcf(tmp_path, lambda t: re.sub(r'timestep="[^"]*"', 'timestep="0.13333333333333333"', t, count=1))
+    unstable = MujocoPlanarWorld(xml_path=path)
+    M = np.random.default_rng(5).uniform(-1, 1, (2, 12))
+    with pytest.raises(SimulationError, match=r"episode 0: MuJoCo warning mjWARN_BAD") as err:
+        unstable.execute_batch(M)
+    assert isinstance(err.value, RuntimeError)
+
+
+def test_longer_stick_in_the_mjcf_changes_the_outcome(tmp_path, world):
+    """The outcome is read from the simulation: stretch stick 1 from 0.6 to 0.8."""
+    c = float(0.8 * np.cos(0.75 * np.pi))
+    s_ = float(0.8 * np.sin(0.75 * np.pi))
+
+    def stretch(text):
+        # the capsule, the magnet's sphere and the magnet site of stick 1
+        return text.replace("-0.42426406871192845 0.4242640687119285", f"{c!r} {s_!r}")
+
+    longer = MujocoPlanarWorld(xml_path=modified_mjcf(tmp_path, stretch))
+    rest = longer.execute(np.zeros(12))
+    np.testing.assert_allclose(rest[9:12], -0.75 + c)
+    np.testing.assert_allclose(rest[12:15], 0.25 + s_)
+    # and on moving episodes, the magnet of a grasped stick 1 moves by another 0.2
+    M = np.random.default_rng(6).uniform(-1, 1, (200, 12))
+    a, b = world.execute_batch(M), longer.execute_batch(M)
+    assert not np.allclose(a[:, 9:15], b[:, 9:15])
+    np.testing.assert_allclose(a[:, :9], b[:, :9], atol=1e-6)   # the arm barely feels the stick
+
+
+def test_deterministic_and_independent_of_batching(world):
+    M = np.random.default_rng(7).uniform(-1, 1, (40, 12))
+    a = world.execute_batch(M)
+    b = world.execute_batch(M)
+    assert a.tobytes() == b.tobytes()
+    one_by_one = np.array([world.execute(m) for m in M[::-1]])[::-1]
+    assert one_by_one.tobytes() == a.tobytes()
+    assert MujocoPlanarWorld().execute_batch(M).tobytes() == a.tobytes()
+
+
+def test_grasp_places_stick_on_gripper_and_release_leaves_it(world, kinematic):
+    """Hand-built commands: reach stick 2's handle, close, move, open."""
+    rules = world.rules
+    model, data = world.model, world.data
+    target = np.array([-0.375, 0.225, -0.65])       # hand at about (0.716, 0.297)
+    hand_at = kinematic.simulate_trajectory(np.tile(np.r_[target, 1.0], (1, 50, 1)))["hand"][0, -1]
+    assert np.linalg.norm(hand_at - [0.75, 0.25]) < 0.2
+    moved = target + [0.2, 0.0, 0.3]
+    commands = ([np.r_[target, 1.0]] * 5 + [np.r_[target, -1.0]] * 5 + [np.r_[moved, -1.0]] * 5
+                + [np.r_[moved + 0.1, 1.0]] * 3)
+    world.reset()
+    held, hands = [], []
+    for c in commands:
+        data.ctrl[:] = np.asarray(c)[world.command_of_actuator]
+        rules.before_physics()
+        mujoco.mj_step(model, data, world.substeps)
+        mujoco.mj_kinematics(model, data)
+        rules.after_physics()
+        held.append(list(rules.held))
+        hand = data.site_xpos[rules.gripper_site].copy()
+        hands.append(hand)
+        if rules.held[1]:
+            np.testing.assert_allclose(data.site_xpos[rules.handle_site[1]], hand, atol=1e-3)
+            g = data.site_xmat[rules.gripper_site].reshape(3, 3)[:, 0]
+            h = data.site_xmat[rules.handle_site[1]].reshape(3, 3)[:, 0]
+            np.testing.assert_allclose(h, g, atol=1e-3)      # aligned with the last segment
+    assert held[4] == [False, False]            # open: no grasp however near
+    assert held[5] == [False, True]             # closing within 0.2 of handle 2 only
+    assert held[14] == [False, True] and held[15] == [False, False]
+    # released at step 15 (the gripper opened): the stick stays where step 14 left it
+    np.testing.assert_allclose(data.site_xpos[rules.handle_site[1]], hands[14], atol=1e-3)
+    assert np.linalg.norm(hands[17] - hands[14]) > 0.05
+    # stick 1 was never touched
+    np.testing.assert_allclose(data.site_xpos[rules.handle_site[0]], [-0.75, 0.25, 0.0], atol=1e-12)
+
+
+def test_rule_config_names_are_checked():
+    model = mujoco.MjModel.from_xml_path(str(model_path("planar_tools.xml")))
+    data = mujoco.MjData(model)
+    bad = RuleConfig(gripper_site="nope", gripper_actuator="gripper", sticks=PLANAR_RULES.sticks, ball_body="ball")
+    with pytest.raises(KeyError, match="nope"):
+        ToolRules(model, data, bad)
+    swapped = RuleConfig(gripper_site="gripper", gripper_actuator="gripper", ball_body="ball",
+                         sticks=(StickNames("stick1", "handle1", "magnet1", "grasp2", "magnet1"),))
+    with pytest.raises(ValueError, match="grasp2"):
+        ToolRules(model, data, swapped)
