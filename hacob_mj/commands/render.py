@@ -140,6 +140,7 @@ def _render(args, out, kind, world_name, m, what, logged, backend) -> int:
     if not np.array_equal(clipped, m):
         print("note: motor values outside the bounds were clipped, as the world does")
     if logged is not None:
+        print("motor: " + " ".join(f"{v:.9g}" for v in m))
         spec, s_logged = logged
         mine, theirs = behaviour_name(s, world.spec), behaviour_name(s_logged, spec)
         if mine != theirs:
