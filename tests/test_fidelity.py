@@ -12,6 +12,7 @@ import pytest
 
 from hacob_mj import envs
 from hacob_mj.analysis.behaviour import HAND, OBJECT, STICK, behaviour
+from hacob_mj.bench.world import search_episodes
 
 HAND_XY = slice(0, 6)          # hx(3), hy(3)
 GRIPPER = slice(6, 9)
@@ -28,20 +29,7 @@ def worlds():
 @pytest.fixture(scope="module")
 def searched(worlds):
     """Motor parameters whose kinematic episode grasps a stick / moves the ball."""
-    _, kin = worlds
-    rule = kin.spec.behaviour
-    rng = np.random.default_rng(2016)
-    M = rng.uniform(-1, 1, (20000, 12))
-    cat = behaviour(kin.execute_batch(M), rule)
-    stick, obj = M[cat == STICK], [M[cat == OBJECT]]
-    seeds = stick
-    for copies in (30, 10, 5):
-        P = np.clip(np.repeat(seeds, copies, axis=0) + rng.normal(0, 0.1, (len(seeds) * copies, 12)), -1, 1)
-        found = P[behaviour(kin.execute_batch(P), rule) == OBJECT]
-        obj.append(found)
-        seeds = found
-    obj = np.concatenate(obj)
-    return stick[:N_STICK], obj[rng.permutation(len(obj))[:N_OBJECT]]
+    return search_episodes(worlds[1], N_STICK, N_OBJECT, seed=2016)
 
 
 def compare(worlds, M):
