@@ -123,4 +123,5 @@ def test_analyze_real_trials_of_all_six_conditions(tmp_path):
     # cell of each stick and of the ball always counts
     assert flat["hand"]["median"] > 10 * flat["stick_1"]["median"] >= 10
     assert flat["object"]["median"] >= 1
-    assert report["notes"] == []                   # Fig. 3 and Fig. 6 had what they need
+    assert len(report["notes"]) == 1 and "not comparable" in report["notes"][0]   # only: short trials
+    assert "not comparable" in (tmp_path / "report.md").read_text()

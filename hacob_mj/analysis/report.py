@@ -25,6 +25,7 @@ PUBLISHED = {
     "H-P-AMB-CTC": {"waves_valid": 79, "abrupt_changes_median": 1},
 }
 PUBLISHED_TRIALS = 100
+PAPER_ITERATIONS = 100_000
 WAVES_RULE = (
     "Curves are averaged over consecutive 2000-iteration windows; a curve has risen at the first "
     "window above 10 % or above half its final level (median over the second half), whichever is "
@@ -169,6 +170,10 @@ def analyze(run_dir: str | os.PathLike, out: str | os.PathLike | None = None,
     out = Path(out) if out is not None else run_dir
     out.mkdir(parents=True, exist_ok=True)
     made, notes = figures.make_all(summaries, report, out)
+    if report["iterations"] < PAPER_ITERATIONS:
+        notes.insert(0, f"Trials of {report['iterations']} iterations, the paper's of {PAPER_ITERATIONS}: the "
+                        "overlapping-waves criteria and abrupt changes describe a whole development and are "
+                        "not comparable with Table 1 on shorter trials.")
     report["figures"] = made
     report["notes"] = notes
     write_json_atomic(out / "report.json", report)
