@@ -189,3 +189,40 @@ def test_rule_config_names_are_checked():
                          sticks=(StickNames("stick1", "handle1", "magnet1", "grasp2", "magnet1"),))
     with pytest.raises(ValueError, match="grasp2"):
         ToolRules(model, data, swapped)
+
+
+def test_gripper_state_from_the_command_sign_exactly_at_zero(world):
+    rules, data = world.rules, world.data
+    world.reset()
+    assert rules.gripper_state == 0.0
+    for g, state, closing in ((0.0, 1.0, False), (-1e-300, -1.0, True), (-0.5, -1.0, False), (0.0, 1.0, False)):
+        data.ctrl[world.command_of_actuator == 3] = g
+        rules.before_physics()
+        assert (rules.gripper_state, rules.closing) == (state, closing)
+
+
+def test_magnets_checked_in_order_and_ball_stays_caught(world):
+    """Both magnets put within 0.1 of the ball: stick 1's wins; the ball then follows it
+    and is never taken over by stick 2."""
+    from hacob_mj.envs.mujoco_rules import translate_body
+    rules, model, data = world.rules, world.model, world.data
+    world.reset()
+    ball = data.xpos[rules.ball_body].copy()
+    for i, offset in ((0, [0.05, 0.0, 0.0]), (1, [0.0, -0.03, 0.0])):
+        translate_body(model, data, rules.stick_body[i], ball + offset - data.site_xpos[rules.magnet_site[i]])
+    mujoco.mj_kinematics(model, data)
+    rules.after_physics()
+    assert rules.caught_by == 0
+    np.testing.assert_allclose(data.xpos[rules.ball_body], data.site_xpos[rules.magnet_site[0]], atol=1e-12)
+    assert data.eq_active[rules.magnet_weld[0]] and not data.eq_active[rules.magnet_weld[1]]
+    # push stick 1 away: the welded ball goes with it, stick 2's magnet no longer catches it
+    data.qvel[rules.stick_dofs[0][0]] = 5.0
+    for _ in range(5):
+        mujoco.mj_step(model, data, world.substeps)
+        mujoco.mj_kinematics(model, data)
+        rules.after_physics()
+    assert rules.caught_by == 0
+    # a kicked free stick also turns (the ball's weld pulls at its far end): the weld's
+    # linearised correction then trails by a few 1e-3; held sticks (fidelity test) do not
+    np.testing.assert_allclose(data.xpos[rules.ball_body], data.site_xpos[rules.magnet_site[0]], atol=5e-3)
+    assert np.linalg.norm(data.xpos[rules.ball_body] - ball) > 0.1
