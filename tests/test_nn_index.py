@@ -42,7 +42,24 @@ def test_nearest_matches_brute_force_while_growing(dim, use_tree):
                 assert d == dmin
                 checked_ties += len(want) > 1
     assert checked_ties > 20                      # the exact-tie path was exercised
-    assert not use_tree or index._tree is not None  # and the tree was built
+    assert not use_tree or len(index._trees) >= 1   # the tree path was used
+
+
+def test_bulk_recent_and_buffer_together():
+    rng = np.random.default_rng(9)
+    data = np.vstack([grid_data(rng, 2500, 2), rng.normal(size=(2500, 2))])[rng.permutation(5000)]
+    index = ExactIndex(2, use_tree=True)
+    seen = set()
+    for i, p in enumerate(data):
+        index.add(p)
+        seen.add((len(index._trees), index._n > index._nr))
+        if i % 97 == 0:
+            for q in (rng.integers(0, 4, 2) + 0.5, rng.normal(size=2) * 5, data[rng.integers(i + 1)]):
+                want, dmin = brute_nearest(data[: i + 1], q)
+                ids, d = index.nearest(q)
+                assert np.array_equal(ids, want) and d == dmin
+                assert np.array_equal(index.knn(q, 20), brute_knn(data[: i + 1], q, 20))
+    assert (2, True) in seen      # both trees and a non-empty buffer were queried together
 
 
 @pytest.mark.parametrize("dim", [2, 9])
@@ -84,5 +101,23 @@ def test_empty_index_and_bad_shapes():
 
 
 def test_default_method_by_dimension():
-    assert ExactIndex(nn_index.TREE_MAX_DIM).use_tree
+    assert ExactIndex(nn_index.TREE_MAX_DIM).use_tree and nn_index.BUFFER < 1500
     assert not ExactIndex(nn_index.TREE_MAX_DIM + 1).use_tree
+
+
+@pytest.mark.parametrize("dim", [9, 25])
+def test_float32_filter_keeps_differences_below_its_resolution(dim):
+    # points that differ by ~1e-10 (far below float32 resolution) at a large offset: the
+    # float32 pass cannot order them, the exact check must
+    rng = np.random.default_rng(dim)
+    base = rng.uniform(5, 10, dim)
+    data = base + rng.integers(-3, 4, (400, dim)) * 1e-10
+    index = ExactIndex(dim, use_tree=False)
+    for p in data:
+        index.add(p)
+    for _ in range(50):
+        q = base + rng.normal(size=dim) * rng.choice([1e-9, 1e-3, 1.0])
+        ids, d = index.nearest(q)
+        want, dmin = brute_nearest(data, q)
+        assert np.array_equal(ids, want) and d == dmin
+        assert np.array_equal(index.knn(q, 20), brute_knn(data, q, 20))

@@ -11,18 +11,23 @@ def break_tie(candidates, rule: str, rng: np.random.Generator):
     return candidates[int(rng.integers(len(candidates)))]
 
 
-def proportional(weights: np.ndarray, epsilon: float, rng: np.random.Generator) -> int:
+def proportional(weights, epsilon: float, rng: np.random.Generator) -> int:
     """Index: uniform with probability epsilon (or while every weight is 0), otherwise
     proportional to the (non-negative) weights."""
     n = len(weights)
     if rng.random() < epsilon:
         return int(rng.integers(n))
-    total = float(np.sum(weights))
+    weights = [float(w) for w in weights]
+    total = sum(weights)
     if not total > 0.0:
         return int(rng.integers(n))
-    cum = np.cumsum(weights)
-    i = int(np.searchsorted(cum, rng.random() * cum[-1], side="right"))
-    return min(i, n - 1)
+    r = rng.random() * total
+    acc = 0.0
+    for i, w in enumerate(weights):
+        acc += w
+        if r < acc:
+            return i
+    return max(i for i, w in enumerate(weights) if w > 0)   # r rounded up to the total
 
 
 def greedy(weights: np.ndarray, epsilon: float, rule: str, rng: np.random.Generator) -> int:

@@ -6,6 +6,8 @@ k nearest earlier goals); the module's interest follows it with rate 1 / interes
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .nn_index import ExactIndex
@@ -17,7 +19,8 @@ class InterestModel:
         self.low = np.asarray(low, dtype=float)
         self.high = np.asarray(high, dtype=float)
         self.dim = int(self.low.shape[0])
-        self.diagonal = float(np.linalg.norm(self.high - self.low))
+        self.span = self.high - self.low
+        self.diagonal = float(np.linalg.norm(self.span))
         if not self.diagonal > 0:
             raise ValueError("interest model: the goal space has zero extent")
         self.k, self.window, self.rate, self.floor = int(k), int(window), int(rate), float(floor)
@@ -33,11 +36,12 @@ class InterestModel:
         return self._c[: len(self)]
 
     def sample(self, rng: np.random.Generator) -> np.ndarray:
-        return rng.uniform(self.low, self.high)
+        return self.low + self.span * rng.random(self.dim)
 
     def competence(self, goal, reached) -> float:
         """c = -max(|goal - reached|, floor) / diagonal of the goal bounds."""
-        d = float(np.sqrt(np.sum((np.asarray(goal, float) - np.asarray(reached, float)) ** 2)))
+        diff = np.asarray(goal, float) - np.asarray(reached, float)
+        d = math.sqrt(float(diff @ diff))
         return -max(d, self.floor) / self.diagonal
 
     def expected(self, goal) -> float:
@@ -57,9 +61,13 @@ class InterestModel:
         c = self.competence(goal, reached)
         i = abs(c - self.expected(goal))
         self.interest += (i - self.interest) / self.rate
+        self.add(goal, c)
+        return c, i
+
+    def add(self, goal, c: float) -> None:
+        """Store a scored goal (without touching the module interest)."""
         n = len(self)
         if n == self._c.shape[0]:
             self._c = np.concatenate([self._c, np.empty(n)])
         self._goals.add(goal)
         self._c[n] = c
-        return c, i

@@ -4,11 +4,15 @@ The 2016 code rebuilt a KD-tree after every insert (most of its 30 minutes per t
 Here points go into a growable array; queries are exact (the same answer as brute force
 over every stored point with ``sqdist``) and cheap at 100 000 points:
 
-- low dimensions: a ``cKDTree`` over the bulk plus a brute-force buffer of the newest
-  points, the tree rebuilt when the buffer outgrows a fraction of it (amortised cost);
-- higher dimensions, where goals far from the data defeat a tree's pruning: one BLAS
-  matrix-vector product (``|p|^2 - 2 p.x``) as a filter with a rigorous error margin,
-  then the exact distance of the few candidates it keeps.
+- low dimensions: a ``cKDTree`` over the bulk, a second one over the recent points and a
+  small brute-force buffer of the newest; the recent tree is rebuilt whenever the buffer
+  fills, the bulk one when the recent one outgrows a fraction of it (amortised cost, and
+  queries never scan more than a small buffer);
+- higher dimensions, where goals far from the data defeat a tree's pruning: one pass of
+  ``|p|^2 - 2 p.x`` in float32 over a transposed copy of the points, as a filter with a
+  rigorous error margin, then the exact float64 distance of the few candidates it keeps.
+  It uses numpy's own loops (``einsum``), not BLAS: a multi-threaded BLAS matrix-vector
+  product on a busy machine (parallel trials) was measured 10-20x slower than one thread.
 
 Ties are part of the answer: ``nearest`` returns *every* point at the exact minimum
 distance, ``knn`` orders by (exact distance, insertion order). The candidate margins are
@@ -23,10 +27,10 @@ from scipy.spatial import cKDTree
 # above this dimension the BLAS filter beats a KD-tree on the goals the learner asks
 # (uniform in the bounds, often far from the data); measured in hacob_mj.bench.learner
 TREE_MAX_DIM = 6
-MIN_BUFFER = 256          # brute-force buffer size before the first tree
-BUFFER_FRACTION = 16      # rebuild when the buffer exceeds tree size / BUFFER_FRACTION
+BUFFER = 256              # newest points scanned by brute force in tree mode
+RECENT_FRACTION = 8       # rebuild the bulk tree when the recent one exceeds bulk / this
 _REL = 1e-9               # relative margin around the fast paths' minimum
-_EPS = np.finfo(float).eps
+_EPS32 = float(np.finfo(np.float32).eps)
 
 
 def sqdist(points: np.ndarray, x: np.ndarray) -> np.ndarray:
@@ -45,11 +49,15 @@ class ExactIndex:
         self.dim = int(dim)
         self.use_tree = dim <= TREE_MAX_DIM if use_tree is None else bool(use_tree)
         self._p = np.empty((capacity, self.dim))
-        self._sq = np.empty(capacity)            # |p|^2, for the BLAS filter
+        # the filter's copy: float32, one row per dimension, and |p|^2
+        self._pt = np.empty((0 if self.use_tree else self.dim, capacity), dtype=np.float32)
+        self._sq = np.empty(0 if self.use_tree else capacity, dtype=np.float32)
         self._sq_max = 0.0
         self._n = 0
-        self._tree = None
-        self._nt = 0                              # points [0, _nt) are in the tree
+        # tree mode: [0, _nb) in the bulk tree, [_nb, _nr) in the recent tree, then the buffer
+        self._trees: list[tuple[cKDTree, int]] = []     # (tree, id of its first point)
+        self._nb = 0
+        self._nr = 0
 
     def __len__(self) -> int:
         return self._n
@@ -65,56 +73,70 @@ class ExactIndex:
         x = np.asarray(x, dtype=float)
         if x.shape != (self.dim,):
             raise ValueError(f"index point must have shape ({self.dim},); got {x.shape}")
-        if self._n == self._p.shape[0]:
-            cap = 2 * self._p.shape[0]
-            p = np.empty((cap, self.dim))
-            p[: self._n] = self._p[: self._n]
-            sq = np.empty(cap)
-            sq[: self._n] = self._sq[: self._n]
-            self._p, self._sq = p, sq
-        i = self._n
-        self._p[i] = x
-        sq = float(x @ x)
-        self._sq[i] = sq
-        if sq > self._sq_max:
-            self._sq_max = sq
-        self._n += 1
-        if self.use_tree and self._n - self._nt > max(MIN_BUFFER, self._nt // BUFFER_FRACTION):
-            self._tree = cKDTree(self._p[: self._n].copy(), balanced_tree=False, compact_nodes=False)
-            self._nt = self._n
-        return i
+        n = self._n
+        if n == self._p.shape[0]:
+            self._p = np.concatenate([self._p, np.empty_like(self._p)])
+            if not self.use_tree:
+                self._pt = np.concatenate([self._pt, np.empty_like(self._pt)], axis=1)
+                self._sq = np.concatenate([self._sq, np.empty_like(self._sq)])
+        self._p[n] = x
+        if not self.use_tree:
+            x32 = x.astype(np.float32)
+            self._pt[:, n] = x32
+            self._sq[n] = x32 @ x32
+            sq = float(x @ x)
+            if sq > self._sq_max:
+                self._sq_max = sq
+        self._n = n + 1
+        if self.use_tree and self._n - self._nr >= BUFFER:
+            self._rebuild()
+        return n
+
+    def _rebuild(self) -> None:
+        n = self._n
+        build = lambda a, b: (cKDTree(self._p[a:b].copy(), balanced_tree=False, compact_nodes=False), a)
+        if n - self._nb > self._nb // RECENT_FRACTION:
+            self._nb = self._nr = n       # everything into the bulk tree
+            self._trees = [build(0, n)]
+        else:                             # keep the bulk tree, rebuild the recent one
+            self._nr = n
+            self._trees = [self._trees[0], build(self._nb, n)]
 
     # -- candidates: a superset of the answer, never missing a point of it ----------------
 
-    def _filter_blas(self, x: np.ndarray, k: int) -> np.ndarray:
+    def _filter(self, x: np.ndarray, k: int) -> np.ndarray:
         """Ids whose approximate squared distance is within a safe margin of the k-th."""
         n = self._n
-        approx = self._sq[:n] - 2.0 * (self._p[:n] @ x)
+        x32 = x.astype(np.float32)
+        approx = np.einsum("j,ji->i", x32, self._pt[:, :n])   # numpy loops, not BLAS
+        approx *= -2.0
+        approx += self._sq[:n]
         xx = float(x @ x)
-        # rounding of |p|^2 - 2 p.x + |x|^2 is below (dim + 3) eps (|p| + |x|)^2
-        bound = (self.dim + 3) * _EPS * (np.sqrt(self._sq_max) + np.sqrt(xx)) ** 2
+        # |approx + |x|^2 - exact| < (dim + 7) eps32 (|p| + |x|)^2: the rounding of the
+        # points and x to float32 and of the dim-term float32 sums; 8x that as margin
+        bound = 8.0 * (self.dim + 7) * _EPS32 * (np.sqrt(self._sq_max) + np.sqrt(xx)) ** 2
         if k == 1:
-            ref = approx.min()
+            ref = float(approx.min())
         else:
-            ref = np.partition(approx, k - 1)[k - 1]
-        return np.flatnonzero(approx <= ref + 4.0 * bound + _REL * max(ref + xx, 0.0))
+            ref = float(np.partition(approx, k - 1)[k - 1])
+        return np.flatnonzero(approx <= ref + 2.0 * bound + _REL * max(ref + xx, 0.0))
 
     def _candidates(self, x: np.ndarray, k: int) -> np.ndarray:
         if not self.use_tree:
-            return self._filter_blas(x, k)
-        parts = [np.arange(self._nt, self._n)]    # the buffer: all of it, exact below
-        if self._nt:
-            kk = min(k + 1, self._nt)
-            d, ids = self._tree.query(x, k=kk)
+            return self._filter(x, k)
+        parts = [np.arange(self._nr, self._n)]    # the buffer: all of it, exact below
+        for tree, first in self._trees:
+            kk = min(k + 1, tree.n)
+            d, ids = tree.query(x, k=kk)
             d, ids = np.atleast_1d(d), np.atleast_1d(ids)
             kth = d[min(k, kk) - 1]
             if kk <= k:
-                parts.append(ids)                # the tree holds k or fewer points
+                pass                             # the tree holds k or fewer points
             elif d[k] > kth * (1 + _REL) + 1e-300:
-                parts.append(ids[:k])            # the (k+1)-th is clearly farther
+                ids = ids[:k]                    # the (k+1)-th is clearly farther
             else:                                # a (near-)tie at the k-th: take them all
-                parts.append(np.asarray(self._tree.query_ball_point(x, kth * (1 + _REL) + 1e-300),
-                                        dtype=np.intp))
+                ids = np.asarray(tree.query_ball_point(x, kth * (1 + _REL) + 1e-300), dtype=np.intp)
+            parts.append(ids + first)
         return np.concatenate(parts)
 
     # -- exact answers ---------------------------------------------------------------------
@@ -139,7 +161,7 @@ class ExactIndex:
             return np.empty(0, dtype=np.intp)
         x = np.asarray(x, dtype=float)
         k = min(int(k), self._n)
-        cand = np.unique(self._candidates(x, k))
+        cand = self._candidates(x, k)            # distinct ids (disjoint parts)
         d = sqdist(self._p[cand], x)
         order = np.lexsort((cand, d))[:k]
         return cand[order]
