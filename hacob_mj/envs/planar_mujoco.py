@@ -76,8 +76,8 @@ def check_warnings(data: mujoco.MjData, episode: int) -> None:
             f"episode {episode}: MuJoCo warning {mujoco.mjtWarning(w).name} ({int(counts[w])} times, "
             f"last info {int(data.warning.lastinfo[w])}); the simulation is unstable, "
             f"refusing to return its outcome")
-    if not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all()):
-        raise SimulationError(f"episode {episode}: non-finite qpos/qvel")
+    if not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all() and np.isfinite(data.qacc).all()):
+        raise SimulationError(f"episode {episode}: non-finite qpos, qvel or qacc")
 
 
 class MujocoPlanarWorld(World):
