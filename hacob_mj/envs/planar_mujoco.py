@@ -110,6 +110,8 @@ class MujocoPlanarWorld(World):
     # ------------------------------------------------------------------ episodes
     def commands(self, m: np.ndarray) -> np.ndarray:
         """The (50, 4) clipped commands of motor parameters m (validated, clipped)."""
+        if np.ndim(m) != 1:
+            raise ValueError(f"commands takes one motor vector of shape ({self.motor_dim},); got {np.shape(m)}")
         params = np.clip(check_motor(m, self.motor_dim), self.spec.motor_low, self.spec.motor_high)
         return np.clip(rollout(params[0]), -1.0, 1.0)
 
@@ -176,8 +178,6 @@ class MujocoPlanarWorld(World):
         ``caught_by`` (50,) (-1 while free), ``qpos`` (50, nq), and ``outcome`` (25,) -
         the same values ``execute(m)`` returns.
         """
-        if np.ndim(m) != 1:
-            raise ValueError(f"run_episode takes one motor vector of shape ({self.motor_dim},); got {np.shape(m)}")
         cmd = self.commands(m)
         ctrl_traj = cmd[:, self.command_of_actuator]
         model, data, rules = self.model, self.data, self.rules
