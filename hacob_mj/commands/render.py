@@ -98,6 +98,8 @@ def main(args) -> int:
         raise ValueError(f"--out {out}: unknown format {out.suffix!r}; use .png (filmstrip), .gif or .mp4")
     if kind == "video" and (args.steps is not None or args.ghosts is not None):
         raise ValueError("--steps and --ghosts are for a .png filmstrip; a video shows every step")
+    if out.suffix.lower() == ".mp4" and (args.width % 2 or args.height % 2):
+        raise ValueError(f"an .mp4 (H.264) needs an even width and height; got {args.width}x{args.height}")
     try:
         backend = ensure_backend()     # first: before anything can import mujoco
         world_name, m, what, logged = _episode_source(args)

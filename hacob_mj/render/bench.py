@@ -1,7 +1,7 @@
 """How fast episodes render off-screen: frames per second at a given size.
 
-Shaped like a ``hacob-mj bench`` section (``add_arguments``, ``run(args) -> dict``), and
-runnable alone: ``python -m hacob_mj.render.bench [--render-size 480] [--render-frames 100]``.
+A ``hacob-mj bench`` section (``hacob_mj/bench/render.py`` re-exports it: ``hacob-mj bench
+render``), also runnable alone: ``python -m hacob_mj.render.bench [--render-size 480] [--render-frames 100]``.
 Each figure is the best of ``--render-repeats`` runs (the least disturbed by other work on
 the machine). ``render_fps`` counts only ``update_scene`` + ``render`` of one state;
 ``episode_fps`` a whole 50-step episode rendered at every step, physics included.
@@ -43,8 +43,11 @@ def run(args) -> dict:
     from .episode import EpisodeRenderer, record_episode
     from .video import encode_video
 
-    size, n, repeats = args.render_size, args.render_frames, args.render_repeats
-    world = envs.load(args.render_world)
+    # defaults too, for a bench command that did not register add_arguments
+    size = getattr(args, "render_size", 480)
+    n = getattr(args, "render_frames", 100)
+    repeats = getattr(args, "render_repeats", 3)
+    world = envs.load(getattr(args, "render_world", "planar_tools"))
     with EpisodeRenderer(world.model, size, size) as renderer:
         record_episode(world, M_DEMO, renderer, steps=[25])        # warm up; leaves a mid-movement state
         mujoco.mj_forward(world.model, world.data)
