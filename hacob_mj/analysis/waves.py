@@ -93,12 +93,12 @@ def criteria(iterations, hand, stick, object, *, window: float = WINDOW, step: f
     out["stick_level"], out["object_level"] = level_s, level_o
     out["stick_rise"] = None if ks is None else float(t[ks])
     out["object_rise"] = None if ko is None else float(t[ko])
-    out["levels"] = level_s > RISE and level_o > RISE
-    out["order"] = ks is not None and ko is not None and t[ko] - t[ks] >= GAP
+    out["levels"] = bool(level_s > RISE and level_o > RISE)
+    out["order"] = bool(ks is not None and ko is not None and t[ko] - t[ks] >= GAP)
     steps = [np.abs(np.diff(ms[ks:])) if ks is not None else np.zeros(0),
              np.abs(np.diff(mo[ko:])) if ko is not None else np.zeros(0)]
     out["largest_step"] = float(max((st.max() for st in steps if st.size), default=0.0))
-    out["smooth"] = out["largest_step"] < step
+    out["smooth"] = bool(out["largest_step"] < step)
     out["valid"] = bool(out["levels"] and out["order"] and out["smooth"])
     return out
 
