@@ -358,6 +358,8 @@ def test_command_refuses_bad_arguments(tmp_path, capsys):
     assert rc == 2 and "unknown format '.jpg'" in err
     rc, _, err = run_cli(["--motor", *["0"] * 12, "--out", str(tmp_path / "x.gif"), "--steps", "3"], capsys)
     assert rc == 2 and "filmstrip" in err
+    rc, _, err = run_cli(["--motor", *["0"] * 12, "--out", str(tmp_path / "x.mp4"), "--width", "101"], capsys)
+    assert rc == 2 and "even width and height; got 101x480" in err
     rc, _, err = run_cli(["--motor", *["0"] * 12, "--out", out_png, "--steps", "60"], capsys)
     assert rc == 2 and "1-based" in err
     rc, _, err = run_cli(["--motor", *["0"] * 11, "nan", "--out", out_png], capsys)
@@ -367,3 +369,13 @@ def test_command_refuses_bad_arguments(tmp_path, capsys):
     rc, _, err = run_cli(["--motor", *["0"] * 12, "--world", "planar_tools_kinematic", "--out", out_png], capsys)
     assert rc == 2 and "not simulated in MuJoCo" in err
     assert not (tmp_path / "x.png").exists()
+
+
+def test_render_bench_reports_its_figures():
+    from argparse import Namespace
+
+    from hacob_mj.render import bench
+
+    out = bench.run(Namespace(render_size=32, render_frames=3, render_repeats=1, render_world="planar_tools"))
+    assert out["backend"] == BACKEND and out["size"] == 32
+    assert out["render_fps"] > 0 and out["episode_fps"] > 0 and out["filmstrip_s"] > 0
