@@ -26,58 +26,17 @@ from ..paths import model_path
 from . import planar_spec as P
 from .base import World
 from .mujoco_rules import PLANAR_RULES, RuleConfig, ToolRules
+from .mujoco_world import SUBSTEPS_NUMERIC, SimulationError, check_warnings, substeps_of  # noqa: F401 (re-exported)
+from .mujoco_world import actuator_map as _actuator_map
 
 MODEL_FILE = "planar_tools.xml"
 # actuator name -> index of the command (3 joints + gripper) it receives
 ACTUATOR_COMMANDS = {"joint1": 0, "joint2": 1, "joint3": 2, "gripper": 3, "gripper_right": 3}
-SUBSTEPS_NUMERIC = "hacob_substeps"
-
-
-class SimulationError(RuntimeError):
-    """MuJoCo reported an instability or warning during an episode."""
-
-
-def substeps_of(model: mujoco.MjModel) -> int:
-    """Physics steps per control step, from the MJCF's custom numeric ``hacob_substeps``."""
-    i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, SUBSTEPS_NUMERIC)
-    if i < 0:
-        raise KeyError(f"the model has no custom numeric {SUBSTEPS_NUMERIC!r} (substeps per control step)")
-    n = int(model.numeric_data[model.numeric_adr[i]])
-    if n < 1:
-        raise ValueError(f"{SUBSTEPS_NUMERIC} must be >= 1, got {n}")
-    return n
 
 
 def actuator_map(model: mujoco.MjModel, commands: dict[str, int] = ACTUATOR_COMMANDS) -> np.ndarray:
-    """For each actuator of the model (in order), the index of its command."""
-    order = np.full(model.nu, -1)
-    for name, k in commands.items():
-        a = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
-        if a < 0:
-            raise KeyError(f"the model has no actuator named {name!r}")
-        order[a] = k
-    if (order < 0).any():
-        missing = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_ACTUATOR, a) for a in np.flatnonzero(order < 0)]
-        raise KeyError(f"actuators without a command: {missing}")
-    return order
-
-
-def check_warnings(data: mujoco.MjData, episode: int) -> None:
-    """Raise SimulationError if MuJoCo counted any warning during the episode.
-
-    MuJoCo checks qpos, qvel and qacc for NaN, inf and huge values at every step and
-    counts a warning (then, by default, resets the state): a count is how instability
-    shows. Non-finite values left in the state are checked too.
-    """
-    counts = data.warning.number
-    if counts.any():
-        w = int(np.flatnonzero(counts)[0])
-        raise SimulationError(
-            f"episode {episode}: MuJoCo warning {mujoco.mjtWarning(w).name} ({int(counts[w])} times, "
-            f"last info {int(data.warning.lastinfo[w])}); the simulation is unstable, "
-            f"refusing to return its outcome")
-    if not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all() and np.isfinite(data.qacc).all()):
-        raise SimulationError(f"episode {episode}: non-finite qpos, qvel or qacc")
+    """For each actuator of the model (in order), the index of its command (planar default)."""
+    return _actuator_map(model, commands)
 
 
 class MujocoPlanarWorld(World):

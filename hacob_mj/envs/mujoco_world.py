@@ -1,0 +1,215 @@
+"""What every MuJoCo tool-use world shares: model loading, the episode loop, stability checks.
+
+An episode, from rest: the motor parameters are rolled out as DMPs (clipped to
+[-1, 1]), giving 50 control steps of commands. Each control step writes the commands to
+the actuators, lets ``ToolRules`` release on a gripper change, runs the substeps of
+physics in one ``mj_step`` call, refreshes the positions and lets the rules grasp and
+catch. A subclass says which values the outcome holds (``_sample`` at each sample step,
+``_final`` and ``_finish_batch`` at the end); the values are read from the simulation.
+
+``run_episode(m, on_step)`` runs the same loop with per-step records, for rendering and
+inspection; its ``outcome`` is filled by the same ``_sample``/``_final`` code as
+``execute``, so the two cannot disagree.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from ..dmp import N_STEPS, check_motor, rollout
+from .base import World
+from .mujoco_rules import RuleConfig, ToolRules
+from .spec import WorldSpec
+
+SUBSTEPS_NUMERIC = "hacob_substeps"
+
+
+class SimulationError(RuntimeError):
+    """MuJoCo reported an instability or warning during an episode."""
+
+
+def substeps_of(model: mujoco.MjModel) -> int:
+    """Physics steps per control step, from the MJCF's custom numeric ``hacob_substeps``."""
+    i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, SUBSTEPS_NUMERIC)
+    if i < 0:
+        raise KeyError(f"the model has no custom numeric {SUBSTEPS_NUMERIC!r} (substeps per control step)")
+    n = int(model.numeric_data[model.numeric_adr[i]])
+    if n < 1:
+        raise ValueError(f"{SUBSTEPS_NUMERIC} must be >= 1, got {n}")
+    return n
+
+
+def actuator_map(model: mujoco.MjModel, commands: dict[str, int]) -> np.ndarray:
+    """For each actuator of the model (in order), the index of its command."""
+    order = np.full(model.nu, -1)
+    for name, k in commands.items():
+        a = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
+        if a < 0:
+            raise KeyError(f"the model has no actuator named {name!r}")
+        order[a] = k
+    if (order < 0).any():
+        missing = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_ACTUATOR, a) for a in np.flatnonzero(order < 0)]
+        raise KeyError(f"actuators without a command: {missing}")
+    return order
+
+
+def check_warnings(data: mujoco.MjData, episode: int) -> None:
+    """Raise SimulationError if MuJoCo counted any warning during the episode.
+
+    MuJoCo checks qpos, qvel and qacc for NaN, inf and huge values at every step and
+    counts a warning (then, by default, resets the state): a count is how instability
+    shows. Non-finite values left in the state are checked too.
+    """
+    counts = data.warning.number
+    if counts.any():
+        w = int(np.flatnonzero(counts)[0])
+        raise SimulationError(
+            f"episode {episode}: MuJoCo warning {mujoco.mjtWarning(w).name} ({int(counts[w])} times, "
+            f"last info {int(data.warning.lastinfo[w])}); the simulation is unstable, "
+            f"refusing to return its outcome")
+    if not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all() and np.isfinite(data.qacc).all()):
+        raise SimulationError(f"episode {episode}: non-finite qpos, qvel or qacc")
+
+
+class MujocoToolWorld(World):
+    """A tool-use world on one MJCF: DMP commands -> control steps -> outcome.
+
+    ``commands`` maps actuator names to the index of the DMP dimension they follow;
+    ``sample_steps`` are the control steps the outcome samples (the last must be the last
+    step). Subclasses implement ``_sample``, ``_final`` and ``_finish_batch``.
+    """
+
+    def __init__(self, spec: WorldSpec, xml_path: str | Path, rules: RuleConfig,
+                 commands: dict[str, int], sample_steps: tuple[int, ...],
+                 rules_class: type[ToolRules] = ToolRules):
+        self.spec = spec
+        self.xml_path = Path(xml_path)
+        self.model = mujoco.MjModel.from_xml_path(str(self.xml_path))
+        self.data = mujoco.MjData(self.model)
+        self.rules = rules_class(self.model, self.data, rules)
+        self.substeps = substeps_of(self.model)
+        self.command_of_actuator = actuator_map(self.model, commands)
+        self.n_dmps = int(max(commands.values())) + 1
+        if spec.motor_dim != 3 * self.n_dmps:
+            raise ValueError(f"world {spec.name!r}: {self.n_dmps} commanded dimensions need "
+                             f"{3 * self.n_dmps} motor parameters, the spec has {spec.motor_dim}")
+        self.sample_steps = tuple(int(t) for t in sample_steps)
+        if self.sample_steps[-1] != N_STEPS - 1 or list(self.sample_steps) != sorted(set(self.sample_steps)):
+            raise ValueError(f"sample steps must increase and end with the last step {N_STEPS - 1}; "
+                             f"got {self.sample_steps}")
+        # the eq_data the MJCF declared; welds rewrite it at activation, reset restores it
+        self._eq_data0 = self.model.eq_data.copy()
+
+    # ------------------------------------------------------------------ layout hooks
+    def _sample(self, k: int, out: np.ndarray) -> None:  # pragma: no cover - abstract
+        """Write the values of sample ``k`` (positions are those after the step)."""
+        raise NotImplementedError
+
+    def _final(self, out: np.ndarray) -> None:  # pragma: no cover - abstract
+        """Write the values read at the end of the episode (the ball)."""
+        raise NotImplementedError
+
+    def _finish_batch(self, out: np.ndarray) -> None:  # pragma: no cover - abstract
+        """Fill what is computed from the other values (box, distance), for (n, d)."""
+        raise NotImplementedError
+
+    # ------------------------------------------------------------------ episodes
+    def commands(self, m: np.ndarray) -> np.ndarray:
+        """The (50, n_dmps) clipped commands of motor parameters m (validated, clipped)."""
+        if np.ndim(m) != 1:
+            raise ValueError(f"commands takes one motor vector of shape ({self.motor_dim},); got {np.shape(m)}")
+        params = np.clip(check_motor(m, self.motor_dim), self.spec.motor_low, self.spec.motor_high)
+        return np.clip(rollout(params[0], n_dmps=self.n_dmps), -1.0, 1.0)
+
+    def reset(self) -> None:
+        """Everything at rest: qpos0, zero velocities, welds off, rule state cleared."""
+        mujoco.mj_resetData(self.model, self.data)
+        self.model.eq_data[:] = self._eq_data0
+        self.rules.reset()
+        mujoco.mj_forward(self.model, self.data)
+
+    def _episode(self, ctrl_traj: np.ndarray, out: np.ndarray, episode: int, on_step=None) -> None:
+        """Run one episode (ctrl_traj: (50, nu) actuator commands) and write its unclipped
+        outcome values (all but ``_finish_batch``'s) into ``out``."""
+        model, data, rules = self.model, self.data, self.rules
+        mujoco.mj_resetData(model, data)
+        rules.reset()
+        ctrl = data.ctrl
+        nsub = self.substeps
+        step, kinematics = mujoco.mj_step, mujoco.mj_kinematics
+        before, after = rules.before_physics, rules.after_physics
+        t = 0
+        for k, stop in enumerate(self.sample_steps):
+            while t <= stop:
+                ctrl[:] = ctrl_traj[t]
+                before()
+                step(model, data, nsub)
+                kinematics(model, data)
+                after()
+                if on_step is not None:
+                    on_step(t)
+                t += 1
+            self._sample(k, out)
+        self._final(out)
+        check_warnings(data, episode)
+
+    def _execute_batch(self, M: np.ndarray) -> np.ndarray:
+        traj = np.clip(rollout(M, n_dmps=self.n_dmps), -1.0, 1.0)             # (n, 50, d)
+        ctrl = np.ascontiguousarray(traj[:, :, self.command_of_actuator])       # (n, 50, nu)
+        out = np.empty((M.shape[0], self.sensory_dim))
+        try:
+            for e in range(M.shape[0]):
+                self._episode(ctrl[e], out[e], e)
+        finally:
+            self.model.eq_data[:] = self._eq_data0
+        self._finish_batch(out)
+        return out
+
+    def run_episode(self, m, on_step=None) -> dict[str, np.ndarray]:
+        """One episode from rest with per-step records, for rendering and inspection.
+
+        ``on_step(t, model, data)``, if given, is called after each control step t (0-49),
+        once the rules have been applied and the positions are up to date; it must not
+        change the simulation. Returns per-step arrays: ``commands`` (50, n_dmps),
+        ``hand`` (50, 3), ``hand_axis`` (50, 3) (the gripper site's x axis: where a held
+        stick points), ``gripper`` (50,), ``magnets`` (50, n_sticks, 3), ``ball`` (50, 3),
+        ``held`` (50, n_sticks) bool, ``caught_by`` (50,) (-1 while free), ``qpos``
+        (50, nq), and ``outcome``: the values ``execute(m)`` returns.
+        """
+        if np.ndim(m) != 1:
+            raise ValueError(f"run_episode takes one motor vector of shape ({self.motor_dim},); got {np.shape(m)}")
+        cmd = self.commands(m)
+        model, data, rules = self.model, self.data, self.rules
+        n_sticks = len(rules.stick_body)
+        rec = {
+            "commands": cmd, "hand": np.empty((N_STEPS, 3)), "hand_axis": np.empty((N_STEPS, 3)),
+            "gripper": np.empty(N_STEPS), "magnets": np.empty((N_STEPS, n_sticks, 3)),
+            "ball": np.empty((N_STEPS, 3)), "held": np.empty((N_STEPS, n_sticks), dtype=bool),
+            "caught_by": np.empty(N_STEPS, dtype=int), "qpos": np.empty((N_STEPS, model.nq)),
+        }
+        grip = rules.gripper_site
+
+        def record(t: int) -> None:
+            rec["hand"][t] = data.site_xpos[grip]
+            rec["hand_axis"][t] = data.site_xmat[grip].reshape(3, 3)[:, 0]
+            rec["gripper"][t] = rules.gripper_state
+            for i, s in enumerate(rules.magnet_site):
+                rec["magnets"][t, i] = data.site_xpos[s]
+            rec["ball"][t] = data.xpos[rules.ball_body]
+            rec["held"][t] = rules.held
+            rec["caught_by"][t] = rules.caught_by
+            rec["qpos"][t] = data.qpos
+            if on_step is not None:
+                on_step(t, model, data)
+
+        out = np.empty((1, self.sensory_dim))
+        try:
+            self.reset()
+            self._episode(cmd[:, self.command_of_actuator], out[0], 0, on_step=record)
+        finally:
+            self.model.eq_data[:] = self._eq_data0
+        self._finish_batch(out)
+        rec["outcome"] = np.clip(out[0], self.spec.sensory_low, self.spec.sensory_high)
+        return rec
