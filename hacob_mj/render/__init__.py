@@ -8,8 +8,6 @@ from __future__ import annotations
 
 from typing import Sequence
 
-import numpy as np
-
 from .backend import RenderBackendError, ensure_backend
 from .camera import CameraSpec, View
 from .filmstrip import KEY_STEPS, compose

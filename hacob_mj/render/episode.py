@@ -115,9 +115,9 @@ class EpisodeRenderer:
 
 def ghost_shift(model, scene) -> np.ndarray:
     """Where ghosts are drawn relative to their pose: further from the camera, so that the
-    present pose (arm, sticks, ball) is in front of every ghost, yet in front of what lies
-    behind (boxes, floor). In the planar world that is 0.04 below: the geoms are drawn at
-    z offsets of a few centimetres (arm 0.04, sticks 0.02, boxes -0.05, floor -0.08)."""
+    present arm and sticks are drawn over them, yet in front of what lies behind (boxes,
+    floor). In the planar world that is 0.04 below: its geoms are drawn at z offsets of a
+    few centimetres (arm 0.04, ball 0.03, sticks 0.02, boxes -0.05, floor -0.08)."""
     return np.asarray(scene.camera[0].forward) * (GHOST_DEPTH * model.stat.extent)
 
 
