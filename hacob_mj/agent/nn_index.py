@@ -24,8 +24,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import cKDTree
 
-# above this dimension the BLAS filter beats a KD-tree on the goals the learner asks
-# (uniform in the bounds, often far from the data); measured in hacob_mj.bench.learner
+# default method by dimension, for data and queries spread alike (the interest models'
+# goals): a KD-tree up to this dimension, the scan above (measured at 20k-100k points)
 TREE_MAX_DIM = 6
 BUFFER = 256              # newest points scanned by brute force in tree mode
 RECENT_FRACTION = 8       # rebuild the bulk tree when the recent one exceeds bulk / this

@@ -37,7 +37,11 @@ class SensorimotorModel:
         self.tie_rule = tie_rule
         self._x = np.empty((1024, self.in_dim))
         self._n = 0
-        self._index = ExactIndex(self.out_dim)     # distinct outputs
+        # distinct outputs; always the scan, never a tree: goals are uniform in the bounds,
+        # mostly far from the (degenerate: curves, clusters) outcomes, where a KD-tree
+        # visits most of its leaves (measured slower than the scan at 8k-30k distinct
+        # outcomes of a real trial, 2-D to 9-D; see hacob_mj.agent.nn_index)
+        self._index = ExactIndex(self.out_dim, use_tree=False)
         self._ids: dict[bytes, int] = {}           # output value -> distinct id
         self._members: list[list[int]] = []        # distinct id -> rows, in insertion order
 
