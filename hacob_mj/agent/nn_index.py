@@ -2,13 +2,17 @@
 
 The 2016 code rebuilt a KD-tree after every insert (most of its 30 minutes per trial).
 Here points go into a growable array; queries are exact (the same answer as brute force
-over every stored point with ``sqdist``) and cheap at 100 000 points:
+over every stored point with ``sqdist``) and cheap at 100 000 points. Two methods, chosen
+per index (``use_tree``; by default by dimension):
 
-- low dimensions: a ``cKDTree`` over the bulk, a second one over the recent points and a
+- a tree, for data and queries spread alike in few dimensions (the interest models' 20-NN
+  over uniform goals): a ``cKDTree`` over the bulk, a second one over the recent points and a
   small brute-force buffer of the newest; the recent tree is rebuilt whenever the buffer
   fills, the bulk one when the recent one outgrows a fraction of it (amortised cost, and
   queries never scan more than a small buffer);
-- higher dimensions, where goals far from the data defeat a tree's pruning: one pass of
+- the scan, for more dimensions and wherever queries are mostly far from degenerate data
+  (the sensorimotor models: uniform goals against outcomes on curves and clusters, where a
+  tree visits most of its leaves): one pass of
   ``|p|^2 - 2 p.x`` in float32 over a transposed copy of the points, as a filter with a
   rigorous error margin, then the exact float64 distance of the few candidates it keeps.
   It uses numpy's own loops (``einsum``), not BLAS: a multi-threaded BLAS matrix-vector
