@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Rebuild the gallery: one H-P-AMB trial in the MuJoCo world, then its first grasp, first
-# moved ball and first ball in a box, rendered off-screen (EGL). About a minute on 2 cores.
+# moved ball and first ball in a box, rendered off-screen (EGL). About 20 s on 2 cores.
 # The trial file goes to a temporary folder; only the pictures are kept here.
 set -euo pipefail
 cd "$(dirname "$0")/.."
