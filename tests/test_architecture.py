@@ -207,6 +207,10 @@ def test_bad_hierarchies_are_refused():
         Learner(bad, make_condition("H-P-AMB"))
     with pytest.raises(ValueError, match="tool_choice"):
         Learner(dataclasses.replace(spec, tool_choice={}), make_condition("H-P-AMB"))
+    loop = dataclasses.replace(spec, hierarchy=spec.hierarchy[:5] + (Module(6, "top", "obj", "toolA"),),
+                               tool_choice={4: (2, 6), 6: (5, 4)})
+    with pytest.raises(ValueError, match="cycle"):
+        Learner(loop, make_condition("H-P-AMB"))
     no_motor = dataclasses.replace(spec, hierarchy=spec.hierarchy[1:])
     with pytest.raises(ValueError, match="eff"):
         Learner(no_motor, make_condition("H-P-AMB"))

@@ -85,6 +85,9 @@ class Learner:
             mod.ancestors = frozenset(seen)
         if not any(mod.is_motor for mod in mods):
             raise ValueError("the hierarchy has no module driven by the motor space")
+        for i, mod in enumerate(mods):    # every chain must end at the motor module
+            if i in mod.ancestors:
+                raise ValueError(f"module {mod.number}: the hierarchy has a cycle through it")
 
     # -- state -------------------------------------------------------------------------------
 
