@@ -37,8 +37,7 @@ class RenderBackendError(RuntimeError):
 
 def probe(backend: str, timeout: float = 120.0) -> str | None:
     """None if MuJoCo can render with ``backend`` here, else the reason (last error line)."""
-    env = dict(os.environ, MUJOCO_GL=backend)
-    env.pop("PYOPENGL_PLATFORM", None)  # each mujoco back end sets its own
+    env = dict(os.environ, MUJOCO_GL=backend)   # PYOPENGL_PLATFORM, if set, as here
     try:
         done = subprocess.run([sys.executable, "-c", _PROBE], env=env, capture_output=True,
                               text=True, timeout=timeout)
@@ -90,5 +89,9 @@ def ensure_backend() -> str:
             _chosen = backend
             return _chosen
         reasons.append(f"{backend}: {reason}")
+    hint = INSTALL_HINT
+    if os.environ.get("PYOPENGL_PLATFORM"):
+        hint = (f"PYOPENGL_PLATFORM={os.environ['PYOPENGL_PLATFORM']} is set and restricts "
+                f"PyOpenGL to that platform: unset it, or {hint}")
     raise RenderBackendError("no off-screen OpenGL back end works here ("
-                             + "; ".join(reasons) + "); " + INSTALL_HINT)
+                             + "; ".join(reasons) + "); " + hint)
