@@ -77,3 +77,12 @@ def test_timing_sidecar(tmp_path):
     path = tmp_path / "trial-3.npz"
     L.save_timing(path, 12.5, worker=1)
     assert json.loads((tmp_path / "trial-3.timing.json").read_text()) == {"wall_time_s": 12.5, "worker": 1}
+
+
+def test_written_files_are_readable_by_others(tmp_path):
+    import os
+    import stat
+    path = make_log().save(tmp_path / "t.npz")
+    mask = os.umask(0)
+    os.umask(mask)
+    assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~mask

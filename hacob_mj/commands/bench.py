@@ -10,7 +10,7 @@ import importlib
 import json
 import os
 
-SECTIONS = ("world", "learner", "trial")
+SECTIONS = ("world", "learner", "trial", "render")
 
 
 def _load(name):
