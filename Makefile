@@ -1,5 +1,5 @@
 # make run   : create .venv if needed, install, run the `quick` suite to its report
-# make test  : create .venv if needed, install with the test extra, run the tests
+# make test  : install Mesa EGL (Debian) and .venv if missing, with the test extra, run the tests
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
@@ -19,6 +19,7 @@ run: $(STAMP)
 	$(BIN)/hacob-mj run quick
 
 test: $(STAMP)
+	bash scripts/ci_system_deps.sh
 	MUJOCO_GL=$${MUJOCO_GL:-egl} $(BIN)/python -m pytest -q
 
 bench: $(STAMP)
