@@ -5,7 +5,14 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
+
+# One BLAS thread: a trial is sequential, parallelism is across trials (hacob-mj run), and
+# multi-threaded BLAS on small products was measured 10-20x slower on a busy machine.
+# It must be set before numpy is first imported, hence here.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
 COMMANDS = ("list", "trial", "run", "analyze", "render", "bench")
 

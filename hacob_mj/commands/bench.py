@@ -2,13 +2,13 @@
 
 Each section is a module ``hacob_mj.bench.<name>`` with ``add_arguments(parser)`` (optional)
 and ``run(args) -> dict``; it prints its own lines and returns its figures, which
-``--json`` writes to a file. Sections run one after the other on one core.
+``--json`` writes to a file. Sections run one after the other on one core (the ``hacob-mj`` entry point sets one BLAS
+thread before numpy is imported).
 """
 from __future__ import annotations
 
 import importlib
 import json
-import os
 
 SECTIONS = ("world", "learner", "trial", "render")
 
@@ -32,9 +32,9 @@ def add_parser(sub) -> None:
 
 
 def main(args) -> int:
-    # one core: BLAS threads would otherwise make the figures depend on the machine
-    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-        os.environ.setdefault(var, "1")
+    unknown = [name for name in args.sections if name not in SECTIONS]
+    if unknown:
+        raise ValueError(f"unknown bench section(s) {', '.join(unknown)}; known: {', '.join(SECTIONS)}")
     results = {}
     for name in args.sections or SECTIONS:
         try:
