@@ -84,8 +84,9 @@ def test_run_then_rerun_skips_everything(tmp_path):
     assert sorted(got) == [f"{l}/trial-{s}.npz" for l in "AB" for s in range(3)]
     manifest = json.loads((out / "manifest.json").read_text())
     assert manifest["finished"] and manifest["counts"] == {"done": 6}
-    assert all(not t["reused"] and t["wall_time_s"] >= 0 for t in manifest["trials"])
-    assert (out / "A" / "trial-0.timing.json").is_file()
+    assert all(not t["reused"] and t["wall_time_s"] >= 0 and t["cpu_time_s"] >= 0 for t in manifest["trials"])
+    timing = json.loads((out / "A" / "trial-0.timing.json").read_text())
+    assert timing["episodes"] == 25 and timing["cpu_time_s"] >= 0 and timing["host"]
     again = run(make_suite(), out)
     assert (again.done, again.reused) == (0, 6) and files(out) == got
     assert all(t["reused"] for t in json.loads((out / "manifest.json").read_text())["trials"])

@@ -200,7 +200,7 @@ def execute(task: TrialTask, out_dir: str | os.PathLike, trial_ref: str,
             on_progress: Callable[[int], None] | None = None) -> dict:
     """Run the trial and write its file; never raises for a failing trial (the error is in
     the result)."""
-    t0 = time.perf_counter()
+    t0, cpu0 = time.perf_counter(), time.process_time()
     path = Path(out_dir) / task.relpath
     try:
         if not Path(out_dir).is_dir():
@@ -210,8 +210,11 @@ def execute(task: TrialTask, out_dir: str | os.PathLike, trial_ref: str,
         trial.save(path)
         # the learner's own time if it measured it, else ours (the sidecar, not the npz)
         wall = float(getattr(trial, "wall_time_s", time.perf_counter() - t0))
-        trial_log.save_timing(path, wall, host=socket.gethostname(), episodes=task.episodes)
-        return {"status": "done", "wall_time_s": wall, "host": socket.gethostname()}
+        # CPU time: what the trial costs, whatever else the machine was doing meanwhile
+        cpu = time.process_time() - cpu0
+        trial_log.save_timing(path, wall, cpu_time_s=cpu, host=socket.gethostname(),
+                              episodes=task.episodes)
+        return {"status": "done", "wall_time_s": wall, "cpu_time_s": cpu, "host": socket.gethostname()}
     except Exception as err:  # noqa: BLE001 - reported, the suite goes on
         return {"status": "failed", "wall_time_s": time.perf_counter() - t0,
                 "host": socket.gethostname(), "error": f"{type(err).__name__}: {err}",
@@ -399,8 +402,10 @@ class _Tracker:
             if state == "done":
                 entry["reused"] = True
                 timing = trial_log.timing_path(out_dir / task.relpath)
-                with contextlib.suppress(OSError, ValueError):
-                    entry["wall_time_s"] = json.loads(timing.read_text())["wall_time_s"]
+                with contextlib.suppress(OSError, ValueError, KeyError, TypeError):
+                    recorded = json.loads(timing.read_text())
+                    entry.update({k: recorded[k] for k in ("wall_time_s", "cpu_time_s", "host")
+                                  if k in recorded})
             self.entries[task.relpath] = entry
         self.head = {
             "hacob_mj_version": __version__, "suite": suite.name, "source": str(suite.path),
