@@ -64,4 +64,18 @@ register("planar_tools", _planar_mujoco, _planar_spec("planar_tools"),
 register("planar_tools_kinematic", _planar_kinematic, _planar_spec("planar_tools_kinematic"),
          "the same world as the paper's exact kinematic rules (fast, the fidelity oracle)")
 
+
+def _arm3d(**kwargs):
+    from .arm3d_mujoco import MujocoArm3DWorld
+    return MujocoArm3DWorld(**kwargs)
+
+
+def _arm3d_spec():
+    from .arm3d_spec import arm3d_spec
+    return arm3d_spec("arm3d_tools")
+
+
+register("arm3d_tools", _arm3d, _arm3d_spec,
+         "the same experiment in 3D (yaw + 3 pitch joints + gripper on a table, 2 sticks, ball, 10 boxes)")
+
 __all__ = ["World", "WorldSpec", "load", "names", "spec", "register", "describe"]

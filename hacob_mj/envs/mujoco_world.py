@@ -180,7 +180,16 @@ class MujocoToolWorld(World):
         """
         if np.ndim(m) != 1:
             raise ValueError(f"run_episode takes one motor vector of shape ({self.motor_dim},); got {np.shape(m)}")
-        cmd = self.commands(m)
+        return self.run_commands(self.commands(m), on_step)
+
+    def run_commands(self, cmd, on_step=None) -> dict[str, np.ndarray]:
+        """``run_episode`` on given commands (50, n_dmps) in [-1, 1] instead of a DMP
+        rollout: scripted movements (tests, demonstrations) under the same loop and rules."""
+        cmd = np.asarray(cmd, dtype=float)
+        if cmd.shape != (N_STEPS, self.n_dmps) or not np.isfinite(cmd).all():
+            raise ValueError(f"commands must be finite, of shape ({N_STEPS}, {self.n_dmps}); got {cmd.shape}")
+        if np.abs(cmd).max() > 1.0:
+            raise ValueError("commands must lie in [-1, 1] (units of pi for the joints)")
         model, data, rules = self.model, self.data, self.rules
         n_sticks = len(rules.stick_body)
         rec = {

@@ -1,0 +1,105 @@
+"""The 3-D tool-use world in MuJoCo: ``envs.load("arm3d_tools")``.
+
+15 motor parameters drive 5 DMPs (yaw, three pitch joints, gripper); the episode loop
+and the stability checks are ``MujocoToolWorld``'s, the grasp / release / magnet rules
+``ToolRules``' with 3-D distances. The sticks are free bodies, so placing one at the
+gripper sets its whole pose (``FreeStickRules``). The 35 outcome values, read from the
+simulation, are laid out as in ``arm3d_spec``: hand x, y, z and gripper state at the three
+sample steps, each magnet's x, y, z at them, the ball's final x, y, z, box and distance.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from ..paths import model_path
+from . import arm3d_spec as A
+from .mujoco_rules import RuleConfig, StickNames, ToolRules
+from .mujoco_world import MujocoToolWorld
+
+MODEL_FILE = "arm3d_tools.xml"
+# actuator name -> index of the DMP dimension (4 joints + gripper) it follows
+ACTUATOR_COMMANDS = {"joint1": 0, "joint2": 1, "joint3": 2, "joint4": 3, "gripper": 4, "gripper_right": 4}
+
+ARM3D_RULES = RuleConfig(
+    gripper_site="gripper",
+    gripper_actuator="gripper",
+    sticks=(
+        StickNames("stick1", "handle1", "magnet1", "grasp1", "magnet1"),
+        StickNames("stick2", "handle2", "magnet2", "grasp2", "magnet2"),
+    ),
+    ball_body="ball",
+    grasp_radius=A.GRASP_RADIUS,
+    magnet_radius=A.MAGNET_RADIUS,
+)
+
+
+def free_joint_qpos(model: mujoco.MjModel, body: int) -> int:
+    """qpos address of the free joint of ``body`` (a KeyError names the body otherwise)."""
+    start, num = int(model.body_jntadr[body]), int(model.body_jntnum[body])
+    if num == 1 and model.jnt_type[start] == mujoco.mjtJoint.mjJNT_FREE:
+        return int(model.jnt_qposadr[start])
+    name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, body)
+    raise KeyError(f"body {name!r} must have exactly one free joint")
+
+
+class FreeStickRules(ToolRules):
+    """The rules for sticks on free joints: a grasped stick takes the gripper's pose."""
+
+    def __init__(self, model, data, config: RuleConfig = ARM3D_RULES):
+        super().__init__(model, data, config)
+        self._stick_qpos = [free_joint_qpos(model, b) for b in self.stick_body]
+        for i, (b, s) in enumerate(zip(self.stick_body, self.handle_site)):
+            if int(model.site_bodyid[s]) != b or int(model.body_parentid[b]) != 0:
+                raise ValueError(f"stick {i + 1}: its handle site must be on its body, a child of the world")
+
+    def place_stick(self, i: int) -> None:
+        """Put stick i's handle site on the gripper site, with the same orientation: the
+        handle -> magnet axis (the handle's x axis) along the last segment."""
+        m, d = self.model, self.data
+        q_grip = np.empty(4)
+        mujoco.mju_mat2Quat(q_grip, d.site_xmat[self.gripper_site])
+        h = self.handle_site[i]
+        q_local_inv = np.empty(4)
+        mujoco.mju_negQuat(q_local_inv, m.site_quat[h])
+        q_body = np.empty(4)
+        mujoco.mju_mulQuat(q_body, q_grip, q_local_inv)
+        offset = np.empty(3)
+        mujoco.mju_rotVecQuat(offset, m.site_pos[h], q_body)
+        adr = self._stick_qpos[i]
+        d.qpos[adr:adr + 3] = d.site_xpos[self.gripper_site] - offset
+        d.qpos[adr + 3:adr + 7] = q_body
+        d.qvel[self.stick_dofs[i]] = 0.0
+        mujoco.mj_forward(m, d)
+
+
+class MujocoArm3DWorld(MujocoToolWorld):
+    """The 3-D world. ``xml_path`` selects another MJCF with the same names."""
+
+    def __init__(self, name: str = "arm3d_tools", xml_path: str | Path | None = None,
+                 rules: RuleConfig = ARM3D_RULES):
+        super().__init__(A.arm3d_spec(name), xml_path if xml_path is not None else model_path(MODEL_FILE),
+                         rules, ACTUATOR_COMMANDS, A.SAMPLE_STEPS, rules_class=FreeStickRules)
+        d, r = self.data, self.rules
+        if len(r.stick_body) != 2:
+            raise ValueError("the arm3d outcome layout has two sticks")
+        self._hand_pos = d.site_xpos[r.gripper_site]        # row views, see ToolRules
+        self._mag_pos = [d.site_xpos[s] for s in r.magnet_site]
+        self._ball_pos = d.xpos[r.ball_body]
+
+    def _sample(self, k: int, out: np.ndarray) -> None:
+        hand, (m1, m2) = self._hand_pos, self._mag_pos
+        out[k], out[3 + k], out[6 + k] = hand[0], hand[1], hand[2]
+        out[9 + k] = self.rules.gripper_state
+        out[12 + k], out[15 + k], out[18 + k] = m1[0], m1[1], m1[2]
+        out[21 + k], out[24 + k], out[27 + k] = m2[0], m2[1], m2[2]
+
+    def _final(self, out: np.ndarray) -> None:
+        out[30:33] = self._ball_pos
+
+    def _finish_batch(self, out: np.ndarray) -> None:
+        box, dist = A.box_outcome(out[:, A.OBJECT])
+        out[:, 33] = box
+        out[:, 34] = dist

@@ -1,0 +1,178 @@
+"""The 3-D tool-use world as constants and a WorldSpec: ``envs.spec("arm3d_tools")``.
+
+The same experiment as the paper's planar world, on a table: an arm with a rotating base
+(yaw) and three pitch joints plus a two-finger gripper, a long and a short stick lying on
+the table on either side of the arm, a ball out of the hand's reach but within reach of
+either stick, ten boxes on the table. As in 2D, where the ball lies on the arm's rest
+axis 1.2 from its base, the ball hangs on the rest axis 1.2 above the shoulder (like an
+infant's crib mobile); it can be brought down into the boxes. The rules are those of DESIGN.md section 3 with 3-D distances: a stick is
+grasped when the gripper closes within ``GRASP_RADIUS`` of its handle and follows the
+hand, aligned with the last segment; the ball sticks to the first magnet that comes
+within ``MAGNET_RADIUS``. Lengths are in world units, z is up, the table top is z = 0.
+
+The MJCF (``models/arm3d_tools.xml``) holds the geometry; these numbers are its rest
+values (tests check that the two agree), the rule thresholds and the outcome layout, so
+that the measures can read a trial without loading MuJoCo. The placements and the grasp
+radius were chosen by measurement (docs/arm3d.md): random motor babbling grasps each
+stick in about 2 episodes per thousand and moves the ball in about one per ten thousand.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .spec import BehaviourRule, Module, Space, WorldSpec
+
+N_JOINTS = 4                     # yaw, then three pitch joints
+N_DMPS = N_JOINTS + 1            # + the gripper
+MOTOR_DIM = 3 * N_DMPS           # 2 weights + 1 goal per DMP
+SEGMENTS = (0.5, 0.3, 0.2)
+SHOULDER_HEIGHT = 0.2            # the first pitch joint, on a column over the base
+# 0.3, not 2D's 0.2: a grasp happens at one closing step, and a 0.3 ball (volume 0.11)
+# holds about as much of the reachable space as 2D's 0.2 disc (area 0.13) does in the plane
+GRASP_RADIUS = 0.3
+MAGNET_RADIUS = 0.1
+STICK_RADIUS = 0.015             # sticks lie on the table: their axis at z = STICK_RADIUS
+BALL_RADIUS = 0.05
+STICKS = (  # (length, handle x, handle y, direction in the table plane in units of pi)
+    (0.6, -0.8, 0.0, 0.75),
+    (0.3, 0.8, 0.0, 0.25),
+)
+BALL_REST = (0.0, 0.0, SHOULDER_HEIGHT + 1.2)
+BOX_SIZE = 0.2                   # boxes: 0.2 x 0.2 footprints, 0.2 high, on the table
+BOX_HEIGHT = 0.2
+# box centres on the table: radius 1.0 at +-45 and +-135 degrees, and 0.6, 1.0, 1.4 along
+# +-y (the sticks lie along x)
+_BOX_XY = np.array([(-0.7, 0.7), (0.0, 0.6), (0.0, 1.0), (0.0, 1.4), (0.7, 0.7),
+                    (0.7, -0.7), (0.0, -0.6), (0.0, -1.0), (0.0, -1.4), (-0.7, -0.7)])
+BOXES = np.hstack([_BOX_XY - BOX_SIZE / 2, _BOX_XY + BOX_SIZE / 2])   # (xmin, ymin, xmax, ymax)
+BOX_CENTRES = np.column_stack([0.5 * (BOXES[:, :2] + BOXES[:, 2:]), np.full(len(BOXES), 0.5 * BOX_HEIGHT)])
+DIST_CLIP = 0.3
+SAMPLE_STEPS = (15, 32, 49)
+TABLE = (-2.0, 2.0, -2.0, 2.0)   # the table top (xmin, xmax, ymin, ymax): the exploration grid
+
+REACH = sum(SEGMENTS)            # the hand is within REACH of the shoulder
+
+
+def stick_z() -> float:
+    return STICK_RADIUS
+
+
+def rest_handle(stick: int) -> np.ndarray:
+    _, hx, hy, _ = STICKS[stick]
+    return np.array([hx, hy, stick_z()])
+
+
+def rest_magnet(stick: int) -> np.ndarray:
+    length, hx, hy, angle = STICKS[stick]
+    a = np.pi * angle
+    return np.array([hx + length * np.cos(a), hy + length * np.sin(a), stick_z()])
+
+
+def box_outcome(ball: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Box number (1-10, 0 if none: the first box whose volume holds the ball centre) and
+    the distance to the nearest box centre clipped to DIST_CLIP, for balls (n, 3)."""
+    ball = np.asarray(ball, dtype=float)
+    if ball.ndim != 2 or ball.shape[1] != 3:
+        raise ValueError(f"box_outcome takes ball positions of shape (n, 3); got {ball.shape}")
+    x, y, z = ball[:, None, 0], ball[:, None, 1], ball[:, None, 2]
+    inside = ((x >= BOXES[None, :, 0]) & (x <= BOXES[None, :, 2])
+              & (y >= BOXES[None, :, 1]) & (y <= BOXES[None, :, 3])
+              & (z >= 0.0) & (z <= BOX_HEIGHT))
+    box = np.where(inside.any(axis=1), inside.argmax(axis=1) + 1, 0)
+    dist = np.linalg.norm(ball[:, None, :] - BOX_CENTRES[None], axis=2).min(axis=1)
+    return box.astype(float), np.minimum(DIST_CLIP, dist)
+
+
+# ------------------------------------------------------------------ outcome layout
+# [hx(3), hy(3), hz(3), g(3), s1x(3), s1y(3), s1z(3), s2x(3), s2y(3), s2z(3),
+#  ball x, y, z, box, dist]: each channel's 3 samples, channel by channel, as in 2D.
+HAND = slice(0, 12)
+STICK1 = slice(12, 21)
+STICK2 = slice(21, 30)
+OBJECT = slice(30, 33)
+BOXES_SPACE = slice(33, 35)
+SENSORY_DIM = 35
+
+
+def final_index(space: slice, channel: int) -> int:
+    """Index of the last sample of ``channel`` (0 = x, 1 = y, 2 = z) of a 3-sample space."""
+    return space.start + 3 * channel + 2
+
+
+def _bounds() -> tuple[np.ndarray, np.ndarray]:
+    """The clipping and goal-sampling bounds: tight boxes around what can be reached.
+
+    The hand is within REACH of the shoulder; a held stick's magnet within REACH + its
+    length; the ball only moves on a magnet, so within REACH + the long stick's length.
+    The magnets' and the ball's heights start at the table top (as 2D's stick y starts at
+    0): a position the arm takes through the table (there are no contacts) is clipped to
+    it."""
+    h = SHOULDER_HEIGHT
+    lo, hi = [], []
+
+    def around(r: float, floor: float | None = None):
+        lo.extend([-r] * 3 + [-r] * 3 + [h - r if floor is None else floor] * 3)
+        hi.extend([r] * 3 + [r] * 3 + [h + r] * 3)
+
+    around(REACH)
+    lo.extend([-1.0] * 3)
+    hi.extend([1.0] * 3)
+    for length, *_ in STICKS:
+        around(REACH + length, floor=0.0)
+    r = REACH + max(s[0] for s in STICKS)
+    lo.extend([-r, -r, 0.0, 0.0, 0.0])
+    hi.extend([r, r, h + r, float(len(BOXES)), DIST_CLIP])
+    return np.array(lo), np.array(hi)
+
+
+SENSORY_LOW, SENSORY_HIGH = _bounds()
+
+
+def _space(name: str, sl: slice) -> Space:
+    return Space(name, sl, SENSORY_LOW[sl].copy(), SENSORY_HIGH[sl].copy())
+
+
+def arm3d_spec(name: str = "arm3d_tools") -> WorldSpec:
+    spaces = {
+        "hand": _space("hand", HAND),
+        "stick1": _space("stick1", STICK1),
+        "stick2": _space("stick2", STICK2),
+        "object": _space("object", OBJECT),
+        "boxes": _space("boxes", BOXES_SPACE),
+    }
+    hierarchy = (   # the paper's six modules, on the 3-D spaces
+        Module(1, "arm", "motor", "hand"),
+        Module(2, "hand-stick1", "hand", "stick1"),
+        Module(3, "stick1-object", "stick1", "object"),
+        Module(4, "object-boxes", "object", "boxes"),
+        Module(5, "hand-stick2", "hand", "stick2"),
+        Module(6, "stick2-object", "stick2", "object"),
+    )
+    ball = np.asarray(BALL_REST)
+    m1, m2 = rest_magnet(0), rest_magnet(1)
+    behaviour = BehaviourRule(
+        object=tuple((OBJECT.start + c, float(ball[c])) for c in range(3)),
+        stick=tuple((final_index(STICK1, c), float(m1[c])) for c in range(3))
+        + tuple((final_index(STICK2, c), float(m2[c])) for c in range(3)),
+    )
+    return WorldSpec(
+        name=name,
+        motor_dim=MOTOR_DIM,
+        motor_low=-np.ones(MOTOR_DIM),
+        motor_high=np.ones(MOTOR_DIM),
+        sensory_low=SENSORY_LOW.copy(),
+        sensory_high=SENSORY_HIGH.copy(),
+        spaces=spaces,
+        hierarchy=hierarchy,
+        tool_choice={4: (3, 6)},
+        behaviour=behaviour,
+        # final positions in the table plane (x, y), on a 100 x 100 grid over the table
+        exploration={
+            "hand": (final_index(HAND, 0), final_index(HAND, 1)),
+            "stick_1": (final_index(STICK1, 0), final_index(STICK1, 1)),
+            "stick_2": (final_index(STICK2, 0), final_index(STICK2, 1)),
+            "object": (OBJECT.start, OBJECT.start + 1),
+        },
+        exploration_bounds=TABLE,
+        box_index=BOXES_SPACE.start,
+    )

@@ -1,0 +1,283 @@
+"""The 3-D world: MJCF and spec agree, outcome layout, the tool rules in 3-D (on scripted
+movements steered by inverse kinematics), registry, and a short hierarchical trial."""
+import dataclasses
+
+import mujoco
+import numpy as np
+import pytest
+
+from hacob_mj import envs
+from hacob_mj.analysis.behaviour import OBJECT, STICK, behaviour
+from hacob_mj.analysis.exploration import exploration
+from hacob_mj.dmp import N_STEPS
+from hacob_mj.envs import arm3d_spec as A
+from hacob_mj.envs.arm3d_mujoco import ARM3D_RULES, MujocoArm3DWorld
+from hacob_mj.experiment.trial import run_trial
+
+OBJ = mujoco.mjtObj
+
+
+@pytest.fixture(scope="module")
+def world():
+    return envs.load("arm3d_tools")
+
+
+# ---------------------------------------------------------------- scripted movements
+def ik(target, direction: float) -> np.ndarray:
+    """Joint commands (units of pi) putting the hand at ``target`` (x, y, z) with the last
+    segment at ``direction`` rad from the vertical in the arm's plane (pi/2: horizontal,
+    pointing away from the base; pi: straight down)."""
+    x, y, z = target
+    yaw = np.arctan2(y, x)
+    r, h = np.hypot(x, y), z - A.SHOULDER_HEIGHT
+    l1, l2, l3 = A.SEGMENTS
+    wr, wh = r - l3 * np.sin(direction), h - l3 * np.cos(direction)
+    d = np.hypot(wr, wh)
+    assert abs(l1 - l2) <= d <= l1 + l2, f"target {target} unreachable with direction {direction}"
+    elbow = np.arccos((l1**2 + l2**2 - d**2) / (2 * l1 * l2))       # inner angle
+    t1 = np.arctan2(wr, wh) - np.arcsin(l2 * np.sin(elbow) / d)     # from the vertical
+    t2 = t1 + (np.pi - elbow)
+    q = np.array([yaw, t1, t2 - t1, direction - t2]) / np.pi
+    return (q + 1.0) % 2.0 - 1.0
+
+
+def ik_any(target) -> np.ndarray:
+    """``ik`` with the first last-segment direction (from pointing down) that reaches."""
+    for direction in (np.pi, 2.6, 2.2, 1.8, 1.4):
+        try:
+            return ik(target, direction)
+        except AssertionError:
+            continue
+    raise AssertionError(f"target {target} unreachable")
+
+
+def script(waypoints) -> np.ndarray:
+    """(50, 5) commands: from rest, move linearly to each (step, joints, gripper) waypoint
+    and hold it (joints interpolated, the gripper switched at the waypoint's step)."""
+    cmd = np.zeros((N_STEPS, 5))
+    prev_t, prev_q, prev_g = 0, np.zeros(4), 1.0
+    for t, q, g in waypoints:
+        q = np.asarray(q, dtype=float)
+        # go the short way round for the yaw
+        q = q.copy()
+        q[0] = prev_q[0] + ((q[0] - prev_q[0] + 1.0) % 2.0 - 1.0)
+        for k in range(prev_t, t + 1):
+            a = (k - prev_t) / max(t - prev_t, 1)
+            cmd[k, :4] = prev_q + a * (q - prev_q)
+            cmd[k, 4] = prev_g
+        cmd[t:, :4] = q
+        cmd[t:, 4] = g
+        prev_t, prev_q, prev_g = t, q, g
+    cmd[:, 0] = (cmd[:, 0] + 1.0) % 2.0 - 1.0
+    return np.clip(cmd, -1.0, 1.0)
+
+
+def handle(i):
+    return A.rest_handle(i)
+
+
+def offset(radius, rng):
+    v = rng.normal(size=3)
+    v[2] = abs(v[2]) + 0.3          # a 3-D offset, never only horizontal
+    return radius * v / np.linalg.norm(v)
+
+
+# ---------------------------------------------------------------- MJCF and spec
+def test_model_settings(world):
+    m = world.model
+    assert m.opt.gravity.tolist() == [0.0, 0.0, 0.0]
+    assert (m.geom_contype == 0).all() and (m.geom_conaffinity == 0).all()
+    assert m.neq == 4 and not m.eq_active0.any()
+    assert m.nu == 6 and world.n_dmps == 5 and world.motor_dim == 15
+    for cam in ("view", "top"):
+        assert mujoco.mj_name2id(m, OBJ.mjOBJ_CAMERA, cam) >= 0
+
+
+def test_mjcf_rest_pose_matches_the_spec(world):
+    world.reset()
+    d, r = world.data, world.rules
+    np.testing.assert_allclose(d.site_xpos[r.gripper_site], [0, 0, A.SHOULDER_HEIGHT + A.REACH], atol=1e-12)
+    for i in range(2):
+        np.testing.assert_allclose(d.site_xpos[r.handle_site[i]], A.rest_handle(i), atol=1e-12)
+        np.testing.assert_allclose(d.site_xpos[r.magnet_site[i]], A.rest_magnet(i), atol=1e-12)
+    np.testing.assert_allclose(d.xpos[r.ball_body], A.BALL_REST, atol=1e-12)
+    for k in range(len(A.BOXES)):
+        g = mujoco.mj_name2id(world.model, OBJ.mjOBJ_GEOM, f"box{k + 1}")
+        np.testing.assert_allclose(d.geom_xpos[g], A.BOX_CENTRES[k], atol=1e-12)
+        np.testing.assert_allclose(world.model.geom_size[g], [A.BOX_SIZE / 2, A.BOX_SIZE / 2, A.BOX_HEIGHT / 2])
+    assert ARM3D_RULES.grasp_radius == A.GRASP_RADIUS and ARM3D_RULES.magnet_radius == A.MAGNET_RADIUS
+
+
+def test_placements_need_the_tools():
+    shoulder = np.array([0, 0, A.SHOULDER_HEIGHT])
+    ball = np.asarray(A.BALL_REST)
+    # the hand cannot bring a magnet radius of the ball... without a stick
+    assert np.linalg.norm(ball - shoulder) > A.REACH + A.MAGNET_RADIUS
+    for i, (length, *_) in enumerate(A.STICKS):
+        # a held stick can: its magnet reaches REACH + length from the shoulder
+        assert np.linalg.norm(ball - shoulder) < A.REACH + length
+        # its handle is within the hand's reach, on the table
+        assert np.linalg.norm(A.rest_handle(i) - shoulder) < A.REACH
+        # and the ball is not already within a magnet's radius
+        assert np.linalg.norm(A.rest_magnet(i) - ball) > A.MAGNET_RADIUS
+
+
+def test_spec_layout():
+    spec = envs.spec("arm3d_tools")
+    assert spec.motor_dim == 15 and spec.sensory_dim == 35
+    assert [(sp.name, sp.slice.start, sp.slice.stop) for sp in spec.spaces.values()] == [
+        ("hand", 0, 12), ("stick1", 12, 21), ("stick2", 21, 30), ("object", 30, 33), ("boxes", 33, 35)]
+    assert [(mod.number, mod.input, mod.output) for mod in spec.hierarchy] == [
+        (1, "motor", "hand"), (2, "hand", "stick1"), (3, "stick1", "object"), (4, "object", "boxes"),
+        (5, "hand", "stick2"), (6, "stick2", "object")]
+    assert spec.tool_choice == {4: (3, 6)}
+    assert spec.exploration == {"hand": (2, 5), "stick_1": (14, 17), "stick_2": (23, 26), "object": (30, 31)}
+    assert spec.box_index == 33 and spec.exploration_cells == 100
+    assert (spec.sensory_low < spec.sensory_high).all()
+    # rest outcome values lie inside the bounds, so clipping keeps them
+    rest = np.concatenate([A.rest_magnet(0), A.rest_magnet(1), A.BALL_REST])
+    idx = [14, 17, 20, 23, 26, 29, 30, 31, 32]
+    assert ((spec.sensory_low[idx] < rest) & (rest < spec.sensory_high[idx])).all()
+
+
+def test_box_outcome():
+    box, dist = A.box_outcome(np.array([A.BOX_CENTRES[2], A.BOX_CENTRES[2] + [0, 0, 0.2], A.BALL_REST]))
+    assert box.tolist() == [3.0, 0.0, 0.0]
+    assert dist[0] == 0.0 and dist[1] == pytest.approx(0.2) and dist[2] == A.DIST_CLIP
+    with pytest.raises(ValueError, match=r"\(n, 3\)"):
+        A.box_outcome(np.zeros((2, 2)))
+
+
+# ---------------------------------------------------------------- episodes
+def test_outcome_layout_matches_recorded_steps(world):
+    m = np.random.default_rng(3).uniform(-1, 1, 15)
+    rec = world.run_episode(m)
+    s = world.execute(m)
+    assert s.shape == (35,)
+    np.testing.assert_array_equal(s, rec["outcome"])
+    k = list(A.SAMPLE_STEPS)
+    expected = np.concatenate([
+        rec["hand"][k, 0], rec["hand"][k, 1], rec["hand"][k, 2], rec["gripper"][k],
+        *(rec["magnets"][k, i, c] for i in range(2) for c in range(3)),
+        rec["ball"][-1], *A.box_outcome(rec["ball"][-1][None]),
+    ])
+    np.testing.assert_allclose(s, np.clip(expected, A.SENSORY_LOW, A.SENSORY_HIGH), atol=0)
+
+
+def test_rest_episode_and_determinism(world):
+    s = world.execute(np.zeros(15))     # zero goals and weights: the arm stays up, open
+    np.testing.assert_allclose(s[0:9], [0, 0, 0, 0, 0, 0, 1.2, 1.2, 1.2], atol=1e-6)
+    assert s[9:12].tolist() == [1.0, 1.0, 1.0]
+    np.testing.assert_array_equal(s[30:33], A.BALL_REST)
+    M = np.random.default_rng(0).uniform(-1, 1, (20, 15))
+    np.testing.assert_array_equal(world.execute_batch(M), world.execute_batch(M))
+    np.testing.assert_array_equal(world.execute_batch(M)[7], world.execute(M[7]))
+
+
+def test_hand_follows_commands(world):
+    target = np.array([0.3, -0.4, 0.5])
+    q = ik(target, 0.7)
+    rec = world.run_commands(script([(10, q, 1.0)]))
+    np.testing.assert_allclose(rec["hand"][-1], target, atol=1e-4)
+
+
+@pytest.mark.parametrize("stick", [0, 1])
+def test_grasp_within_radius_only_3d(world, stick):
+    rng = np.random.default_rng(stick)
+    for radius, grasped in ((0.9 * A.GRASP_RADIUS, True), (1.1 * A.GRASP_RADIUS, False)):
+        target = handle(stick) + offset(radius, rng)
+        away = np.array([0.0, -0.5, 0.6])
+        cmd = script([(10, ik_any(target), 1.0), (20, ik_any(target), -1.0), (35, ik(away, 1.2), -1.0)])
+        rec = world.run_commands(cmd)
+        assert rec["held"][20, stick] == grasped and not rec["held"][19].any()
+        assert not rec["held"][:, 1 - stick].any()
+        mag = rec["magnets"][:, stick]
+        if grasped:
+            # the stick jumped to the hand and follows it, along the last segment
+            length = A.STICKS[stick][0]
+            np.testing.assert_allclose(mag[20:], rec["hand"][20:] + length * rec["hand_axis"][20:], atol=2e-3)
+            assert np.linalg.norm(rec["hand"][-1] - away) < 1e-3
+        else:
+            np.testing.assert_allclose(mag, np.broadcast_to(A.rest_magnet(stick), mag.shape), atol=1e-9)
+
+
+def test_closed_gripper_does_not_grasp(world):
+    target = handle(1) + [0.0, 0.0, 0.05]
+    rec = world.run_commands(script([(1, np.zeros(4), -1.0), (10, ik(target, 2.5), -1.0)]))
+    assert not rec["held"].any()
+
+
+def catch_script(stick: int, miss: float = 0.0):
+    """Grasp ``stick`` at its handle, raise it pointing up until its magnet is on the ball
+    (or ``miss`` beyond the magnet radius, < 0: below the ball), carry it 0.2 out and 0.2
+    down, reopen the gripper at step 36 and move away."""
+    length = A.STICKS[stick][0]
+    up = np.array([0.0, 0.0, 1.0])
+    at_handle = ik(handle(stick) + [0, 0, 0.05], 2.5)
+    hand_goal = np.asarray(A.BALL_REST) + miss * up - length * up
+    carried = hand_goal + [0.2, 0.0, -0.2]
+    return script([(8, at_handle, 1.0), (12, at_handle, -1.0), (26, ik(hand_goal, 0.0), -1.0),
+                   (35, ik(carried, 0.0), -1.0), (36, ik(carried, 0.0), 1.0),
+                   (46, ik([0.3, -0.3, 0.5], 1.5), 1.0)])
+
+
+@pytest.mark.parametrize("stick", [0, 1])
+def test_ball_caught_and_follows_after_release(world, stick):
+    rec = world.run_commands(catch_script(stick))
+    assert rec["held"][12, stick] and not rec["held"][-1].any()
+    t_catch = int(np.argmax(rec["caught_by"] >= 0))
+    assert rec["caught_by"][-1] == stick and 12 < t_catch <= 26
+    mag = rec["magnets"][:, stick]
+    # the ball jumped to the magnet and stays on it, also after the release at step 36
+    np.testing.assert_allclose(rec["ball"][t_catch:], mag[t_catch:], atol=2e-3)
+    # released, the stick (and so the ball) stays where it was while the hand moves away
+    np.testing.assert_allclose(mag[36:], np.broadcast_to(mag[35], mag[36:].shape), atol=1e-6)
+    assert np.linalg.norm(rec["hand"][-1] - rec["hand"][35]) > 0.3
+    s = rec["outcome"]
+    assert behaviour(s[None], world.spec.behaviour)[0] == OBJECT
+    np.testing.assert_allclose(s[30:33], rec["ball"][-1], atol=1e-12)
+    np.testing.assert_allclose(s[30:33], np.asarray(A.BALL_REST) + [0.2, 0, -0.2], atol=5e-3)
+
+
+def test_ball_not_caught_beyond_magnet_radius(world):
+    rec = world.run_commands(catch_script(1, miss=-1.2 * A.MAGNET_RADIUS))
+    assert rec["held"][12, 1] and (rec["caught_by"] == -1).all()
+    assert behaviour(rec["outcome"][None], world.spec.behaviour)[0] == STICK
+
+
+def test_rule_thresholds_come_from_the_config(tmp_path):
+    wide = MujocoArm3DWorld(rules=dataclasses.replace(ARM3D_RULES, grasp_radius=1.2 * A.GRASP_RADIUS))
+    target = handle(0) + offset(1.1 * A.GRASP_RADIUS, np.random.default_rng(0))
+    rec = wide.run_commands(script([(10, ik_any(target), 1.0), (20, ik_any(target), -1.0)]))
+    assert rec["held"][20, 0]
+
+
+def test_bad_commands_refused(world):
+    with pytest.raises(ValueError, match="shape"):
+        world.run_commands(np.zeros((50, 4)))
+    with pytest.raises(ValueError, match=r"\[-1, 1\]"):
+        world.run_commands(np.full((50, 5), 1.5))
+    with pytest.raises(ValueError, match="15"):
+        world.execute(np.zeros(12))
+
+
+# ---------------------------------------------------------------- learner and measures
+def test_registry_lists_the_world():
+    assert "arm3d_tools" in envs.names()
+    assert envs.spec("arm3d_tools").name == "arm3d_tools"
+
+
+def test_short_hierarchical_trial_end_to_end(tmp_path):
+    trial = run_trial("arm3d_tools", "H-P-AMB-CTC", 200, seed=1)
+    log = trial.log
+    assert log.m.shape == (300, 15) and log.s.shape == (300, 35)
+    assert log.meta["env"] == "arm3d_tools" and log.meta["modules"] == [1, 2, 3, 4, 5, 6]
+    assert set(np.unique(log.babbling_module[100:])) <= {1, 2, 3, 4, 5, 6}
+    assert log.tool_goal.shape[1] == 3
+    spec = envs.spec("arm3d_tools")
+    ex = exploration(log.s, spec)
+    assert ex["hand"] > 20 and set(ex) == {"hand", "stick_1", "stick_2", "object", "box"}
+    again = run_trial("arm3d_tools", "H-P-AMB-CTC", 200, seed=1).log
+    np.testing.assert_array_equal(again.s, log.s)
+    path = trial.save(tmp_path / "t.npz")
+    assert path.is_file()
