@@ -46,7 +46,8 @@
   </visual>
 
   <asset>
-    <texture name="table" type="2d" builtin="checker" rgb1="0.96 0.96 0.96" rgb2="0.91 0.91 0.91"
+    <texture name="sky" type="skybox" builtin="flat" rgb1="1 1 1" rgb2="1 1 1" width="16" height="16"/>
+    <texture name="table" type="2d" builtin="checker" rgb1="0.9 0.9 0.88" rgb2="0.84 0.84 0.82"
              width="256" height="256"/>
     <material name="table" texture="table" texrepeat="10 10"/>
     <material name="arm" rgba="0.25 0.25 0.25 1"/>
@@ -90,7 +91,7 @@
 
   <worldbody>
     <!-- an oblique view from behind the arm, and a top view of the table -->
-    <camera name="view" pos="0 -3.4 2.4" xyaxes="1 0 0 0 0.47 0.882" fovy="50"/>
+    <camera name="view" pos="1.5 -3.6 2.9" xyaxes="0.9231 0.3846 0 -0.2046 0.4910 0.8468" fovy="45"/>
     <camera name="top" pos="0 0 5.6" fovy="45"/>
     <light pos="0 0 4" dir="0 0 -1" directional="true" diffuse="0.4 0.4 0.4"/>
     <geom name="table" type="box" pos="0 0 -0.02" size="2 2 0.02" material="table" group="0"/>

@@ -281,3 +281,10 @@ def test_short_hierarchical_trial_end_to_end(tmp_path):
     np.testing.assert_array_equal(again.s, log.s)
     path = trial.save(tmp_path / "t.npz")
     assert path.is_file()
+
+
+def test_suite_arm3d_runs_the_six_conditions_on_this_world():
+    from hacob_mj import registry
+    suite = registry.load_suite("arm3d")
+    assert suite.world == "arm3d_tools" and suite.iterations == 30000
+    assert [c.name for c in suite.conditions] == ["F-RmB", "F-RGB", "H-RMB", "H-P-AMB", "H-GR-AMB", "H-P-AMB-CTC"]
