@@ -40,7 +40,7 @@ STICKS = (  # (length, handle x, handle y, direction in the table plane in units
 BALL_REST = (0.0, 0.0, SHOULDER_HEIGHT + 1.2)
 BOX_SIZE = 0.2                   # boxes: 0.2 x 0.2 footprints, 0.2 high, on the table
 BOX_HEIGHT = 0.2
-# box centres on the table: radius 1.0 at +-45 and +-135 degrees, and 0.6, 1.0, 1.4 along
+# box centres on the table: (+-0.7, +-0.7), and 0.6, 1.0, 1.4 along
 # +-y (the sticks lie along x)
 _BOX_XY = np.array([(-0.7, 0.7), (0.0, 0.6), (0.0, 1.0), (0.0, 1.4), (0.7, 0.7),
                     (0.7, -0.7), (0.0, -0.6), (0.0, -1.0), (0.0, -1.4), (-0.7, -0.7)])
