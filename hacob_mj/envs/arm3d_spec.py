@@ -5,10 +5,10 @@ The same experiment as the paper's planar world, on a table: an arm with a rotat
 the table on either side of the arm, a ball out of the hand's reach but within reach of
 either stick, ten boxes on the table. As in 2D, where the ball lies on the arm's rest
 axis 1.2 from its base, the ball hangs on the rest axis 1.2 above the shoulder (like an
-infant's crib mobile); it can be brought down into the boxes. The rules are those of DESIGN.md section 3 with 3-D distances: a stick is
-grasped when the gripper closes within ``GRASP_RADIUS`` of its handle and follows the
-hand, aligned with the last segment; the ball sticks to the first magnet that comes
-within ``MAGNET_RADIUS``. Lengths are in world units, z is up, the table top is z = 0.
+infant's crib mobile); it can be brought down into the boxes. The rules are those of
+DESIGN.md section 3 with 3-D distances: a stick is grasped when the gripper closes within
+``GRASP_RADIUS`` of its handle and follows the hand, aligned with the last segment; the
+ball sticks to the first magnet that comes within ``MAGNET_RADIUS``. Lengths are in world units, z is up, the table top is z = 0.
 
 The MJCF (``models/arm3d_tools.xml``) holds the geometry; these numbers are its rest
 values (tests check that the two agree), the rule thresholds and the outcome layout, so
@@ -40,8 +40,8 @@ STICKS = (  # (length, handle x, handle y, direction in the table plane in units
 BALL_REST = (0.0, 0.0, SHOULDER_HEIGHT + 1.2)
 BOX_SIZE = 0.2                   # boxes: 0.2 x 0.2 footprints, 0.2 high, on the table
 BOX_HEIGHT = 0.2
-# box centres on the table: (+-0.7, +-0.7), and 0.6, 1.0, 1.4 along
-# +-y (the sticks lie along x)
+# box centres on the table: (+-0.7, +-0.7), and 0.6, 1.0, 1.4 along +-y (the sticks lie
+# along x)
 _BOX_XY = np.array([(-0.7, 0.7), (0.0, 0.6), (0.0, 1.0), (0.0, 1.4), (0.7, 0.7),
                     (0.7, -0.7), (0.0, -0.6), (0.0, -1.0), (0.0, -1.4), (-0.7, -0.7)])
 BOXES = np.hstack([_BOX_XY - BOX_SIZE / 2, _BOX_XY + BOX_SIZE / 2])   # (xmin, ymin, xmax, ymax)
