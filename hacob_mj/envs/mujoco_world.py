@@ -18,7 +18,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from ..dmp import N_STEPS, check_motor, rollout
+from ..dmp import N_STEPS, check_motor, commands as dmp_commands
 from .base import World
 from .mujoco_rules import RuleConfig, ToolRules
 from .spec import WorldSpec
@@ -117,11 +117,11 @@ class MujocoToolWorld(World):
 
     # ------------------------------------------------------------------ episodes
     def commands(self, m: np.ndarray) -> np.ndarray:
-        """The (50, n_dmps) clipped commands of motor parameters m (validated, clipped)."""
+        """The (50, n_dmps) commands of motor parameters m (validated, clipped)."""
         if np.ndim(m) != 1:
             raise ValueError(f"commands takes one motor vector of shape ({self.motor_dim},); got {np.shape(m)}")
         params = np.clip(check_motor(m, self.motor_dim), self.spec.motor_low, self.spec.motor_high)
-        return np.clip(rollout(params[0], n_dmps=self.n_dmps), -1.0, 1.0)
+        return dmp_commands(params[0], self.n_dmps)
 
     def reset(self) -> None:
         """Everything at rest: qpos0, zero velocities, welds off, rule state cleared."""
@@ -156,7 +156,7 @@ class MujocoToolWorld(World):
         check_warnings(data, episode)
 
     def _execute_batch(self, M: np.ndarray) -> np.ndarray:
-        traj = np.clip(rollout(M, n_dmps=self.n_dmps), -1.0, 1.0)             # (n, 50, d)
+        traj = dmp_commands(M, self.n_dmps)          # (n, 50, d)
         ctrl = np.ascontiguousarray(traj[:, :, self.command_of_actuator])       # (n, 50, nu)
         out = np.empty((M.shape[0], self.sensory_dim))
         try:
