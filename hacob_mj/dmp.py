@@ -107,3 +107,11 @@ def rollout(m: np.ndarray, n_dmps: int = N_DMPS) -> np.ndarray:
     inputs = np.concatenate([goal[:, :, None], goal[:, :, None] * w], axis=2)  # (n, d, 1+B)
     out = np.einsum("tk,ndk->ntd", RESPONSE, inputs)
     return out[0] if single else out
+
+
+def commands(m: np.ndarray, n_dmps: int = N_DMPS, clip: bool = True) -> np.ndarray:
+    """The per-step commands an episode executes: the rollout, each point clipped to
+    [-1, 1] as DESIGN.md section 3 says (``clip=False`` keeps the raw rollout: the
+    'unclipped' worlds, see docs/authors-data.md for why they exist)."""
+    traj = rollout(m, n_dmps)
+    return np.clip(traj, -1.0, 1.0) if clip else traj

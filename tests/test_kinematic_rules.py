@@ -227,3 +227,19 @@ def test_execute_rejects_bad_input(bad, match):
 def test_unknown_world_lists_known_ones():
     with pytest.raises(KeyError, match="planar_tools_kinematic"):
         envs.load("nope")
+
+
+def test_unclipped_variant_differs_only_where_commands_leave_the_range():
+    from hacob_mj import dmp
+    clipped, raw = WORLD, envs.load("planar_tools_kinematic_unclipped")
+    assert raw.name == "planar_tools_kinematic_unclipped" and not raw.clip_commands
+    M = np.random.default_rng(7).uniform(-1, 1, (3000, 12))
+    inside = (np.abs(dmp.rollout(M)) <= 1.0).all(axis=(1, 2))
+    assert 0 < inside.sum() < len(M)
+    S, R = clipped.execute_batch(M), raw.execute_batch(M)
+    np.testing.assert_array_equal(S[inside], R[inside])
+    # (some leave the range only in the gripper command or between the sampled steps)
+    assert (np.abs(S[~inside] - R[~inside]).max(axis=1) > 1e-6).mean() > 0.5
+    rec = K.simulate(dmp.rollout(M[~inside][:5]))
+    np.testing.assert_allclose(R[~inside][:5], np.clip(K.outcome(rec["hand"], rec["gripper"], rec["magnets"], rec["ball"]),
+                                                       P.SENSORY_LOW, P.SENSORY_HIGH))

@@ -5,6 +5,7 @@ data, no simulator) so that the measures can read a world's layout cheaply.
 """
 from __future__ import annotations
 
+import importlib
 from typing import Callable
 
 from .base import World
@@ -42,27 +43,27 @@ def spec(name: str) -> WorldSpec:
     return _entry(name)[1]()
 
 
-def _planar_mujoco(**kwargs):
-    from .planar_mujoco import MujocoPlanarWorld
-    return MujocoPlanarWorld(**kwargs)
+def _planar(name: str, module: str, cls: str, **fixed):
+    """Factory and spec of a planar world registered as ``name`` (its spec carries it)."""
+    def build(**kwargs):
+        world_cls = getattr(importlib.import_module(f"{__name__}.{module}"), cls)
+        return world_cls(name=name, **fixed, **kwargs)
 
-
-def _planar_kinematic(**kwargs):
-    from .kinematic import KinematicPlanarWorld
-    return KinematicPlanarWorld(**kwargs)
-
-
-def _planar_spec(name):
-    def build():
+    def build_spec():
         from .planar_spec import planar_spec
         return planar_spec(name)
-    return build
+    return build, build_spec
 
 
-register("planar_tools", _planar_mujoco, _planar_spec("planar_tools"),
-         "the paper's 2D world in MuJoCo (3-joint arm + gripper, 2 sticks, ball, 10 boxes)")
-register("planar_tools_kinematic", _planar_kinematic, _planar_spec("planar_tools_kinematic"),
-         "the same world as the paper's exact kinematic rules (fast, the fidelity oracle)")
+for _name, _module, _cls, _fixed, _what in (
+    ("planar_tools", "planar_mujoco", "MujocoPlanarWorld", {},
+     "the paper's 2D world in MuJoCo (3-joint arm + gripper, 2 sticks, ball, 10 boxes)"),
+    ("planar_tools_kinematic", "kinematic", "KinematicPlanarWorld", {},
+     "the same world as the paper's exact kinematic rules (fast, the fidelity oracle)"),
+    ("planar_tools_kinematic_unclipped", "kinematic", "KinematicPlanarWorld", {"clip_commands": False},
+     "planar_tools_kinematic without clipping the DMP commands to [-1, 1] (docs/authors-data.md)"),
+):
+    register(_name, *_planar(_name, _module, _cls, **_fixed), _what)
 
 
 def _arm3d(**kwargs):

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..dmp import N_STEPS, rollout
+from ..dmp import N_STEPS, commands
 from . import planar_spec as P
 from .base import World
 
@@ -32,7 +32,7 @@ def gripper_state(g: np.ndarray) -> np.ndarray:
 
 
 def simulate(traj: np.ndarray) -> dict[str, np.ndarray]:
-    """Apply the rules of section 3 to clipped command trajectories (n, 50, 4).
+    """Apply the rules of section 3 to command trajectories (n, 50, 4).
 
     Returns per-step arrays: hand (n, 50, 2), gripper (n, 50), magnets (n, 50, 2, 2)
     [step, stick, xy], and the final ball position (n, 2).
@@ -110,16 +110,19 @@ def outcome(hand, gripper, magnets, ball) -> np.ndarray:
 
 
 class KinematicPlanarWorld(World):
-    """envs.load("planar_tools_kinematic")."""
+    """envs.load("planar_tools_kinematic"); ``clip_commands=False`` is the variant
+    "planar_tools_kinematic_unclipped" (joint commands are not clipped to [-1, 1])."""
 
-    def __init__(self, name: str = "planar_tools_kinematic"):
+    def __init__(self, name: str = "planar_tools_kinematic", clip_commands: bool = True):
         self.spec = P.planar_spec(name)
+        self.clip_commands = bool(clip_commands)
 
     def _execute_batch(self, M: np.ndarray) -> np.ndarray:
-        traj = np.clip(rollout(M), -1.0, 1.0)
-        rec = simulate(traj)
+        rec = simulate(commands(M, clip=self.clip_commands))
         return outcome(rec["hand"], rec["gripper"], rec["magnets"], rec["ball"])
 
     def simulate_trajectory(self, traj: np.ndarray) -> dict[str, np.ndarray]:
-        """Rules applied to hand-built command trajectories (n, 50, 4), for tests and plots."""
-        return simulate(np.clip(np.asarray(traj, dtype=float), -1.0, 1.0))
+        """Rules applied to hand-built command trajectories (n, 50, 4), for tests and plots
+        (clipped to [-1, 1] unless this world does not clip)."""
+        traj = np.asarray(traj, dtype=float)
+        return simulate(np.clip(traj, -1.0, 1.0) if self.clip_commands else traj)
