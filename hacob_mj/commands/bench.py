@@ -35,8 +35,17 @@ def main(args) -> int:
     unknown = [name for name in args.sections if name not in SECTIONS]
     if unknown:
         raise ValueError(f"unknown bench section(s) {', '.join(unknown)}; known: {', '.join(SECTIONS)}")
+    sections = list(args.sections or SECTIONS)
+    if "render" in sections:
+        # the back end must be chosen before any section imports mujoco
+        from ..render.backend import RenderBackendError, ensure_backend
+        try:
+            ensure_backend()
+        except RenderBackendError as err:
+            print(f"[render] skipped: {err}")
+            sections.remove("render")
     results = {}
-    for name in args.sections or SECTIONS:
+    for name in sections:
         try:
             module = _load(name)
         except ModuleNotFoundError:
