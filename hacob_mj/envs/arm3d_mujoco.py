@@ -9,6 +9,7 @@ sample steps, each magnet's x, y, z at them, the ball's final x, y, z, box and d
 """
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import mujoco
@@ -16,24 +17,15 @@ import numpy as np
 
 from ..paths import model_path
 from . import arm3d_spec as A
-from .mujoco_rules import RuleConfig, StickNames, ToolRules
+from .mujoco_rules import PLANAR_RULES, RuleConfig, ToolRules
 from .mujoco_world import MujocoToolWorld
 
 MODEL_FILE = "arm3d_tools.xml"
 # actuator name -> index of the DMP dimension (4 joints + gripper) it follows
 ACTUATOR_COMMANDS = {"joint1": 0, "joint2": 1, "joint3": 2, "joint4": 3, "gripper": 4, "gripper_right": 4}
 
-ARM3D_RULES = RuleConfig(
-    gripper_site="gripper",
-    gripper_actuator="gripper",
-    sticks=(
-        StickNames("stick1", "handle1", "magnet1", "grasp1", "magnet1"),
-        StickNames("stick2", "handle2", "magnet2", "grasp2", "magnet2"),
-    ),
-    ball_body="ball",
-    grasp_radius=A.GRASP_RADIUS,
-    magnet_radius=A.MAGNET_RADIUS,
-)
+# the planar names (the MJCF uses the same ones), with the 3-D thresholds
+ARM3D_RULES = replace(PLANAR_RULES, grasp_radius=A.GRASP_RADIUS, magnet_radius=A.MAGNET_RADIUS)
 
 
 def free_joint_qpos(model: mujoco.MjModel, body: int) -> int:

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .spec import BehaviourRule, Module, Space, WorldSpec
+from .spec import BehaviourRule, Space, TOOL_CHOICE, TOOL_HIERARCHY, WorldSpec
 
 N_JOINTS = 4                     # yaw, then three pitch joints
 N_DMPS = N_JOINTS + 1            # + the gripper
@@ -140,14 +140,6 @@ def arm3d_spec(name: str = "arm3d_tools") -> WorldSpec:
         "object": _space("object", OBJECT),
         "boxes": _space("boxes", BOXES_SPACE),
     }
-    hierarchy = (   # the paper's six modules, on the 3-D spaces
-        Module(1, "arm", "motor", "hand"),
-        Module(2, "hand-stick1", "hand", "stick1"),
-        Module(3, "stick1-object", "stick1", "object"),
-        Module(4, "object-boxes", "object", "boxes"),
-        Module(5, "hand-stick2", "hand", "stick2"),
-        Module(6, "stick2-object", "stick2", "object"),
-    )
     ball = np.asarray(BALL_REST)
     m1, m2 = rest_magnet(0), rest_magnet(1)
     behaviour = BehaviourRule(
@@ -163,8 +155,8 @@ def arm3d_spec(name: str = "arm3d_tools") -> WorldSpec:
         sensory_low=SENSORY_LOW.copy(),
         sensory_high=SENSORY_HIGH.copy(),
         spaces=spaces,
-        hierarchy=hierarchy,
-        tool_choice={4: (3, 6)},
+        hierarchy=TOOL_HIERARCHY,
+        tool_choice=dict(TOOL_CHOICE),
         behaviour=behaviour,
         # final positions in the table plane (x, y), on a 100 x 100 grid over the table
         exploration={

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .spec import BehaviourRule, Module, Space, WorldSpec
+from .spec import BehaviourRule, Space, TOOL_CHOICE, TOOL_HIERARCHY, WorldSpec
 
 SEGMENTS = (0.5, 0.3, 0.2)
 GRASP_RADIUS = 0.2
@@ -68,14 +68,6 @@ def planar_spec(name: str) -> WorldSpec:
         "object": _space("object", slice(21, 23)),
         "boxes": _space("boxes", slice(23, 25)),
     }
-    hierarchy = (
-        Module(1, "arm", "motor", "hand"),
-        Module(2, "hand-stick1", "hand", "stick1"),
-        Module(3, "stick1-object", "stick1", "object"),
-        Module(4, "object-boxes", "object", "boxes"),
-        Module(5, "hand-stick2", "hand", "stick2"),
-        Module(6, "stick2-object", "stick2", "object"),
-    )
     behaviour = BehaviourRule(
         object=((21, BALL_REST[0]),),
         # DESIGN.md section 6 uses the rounded rest values -1.17 and 0.96
@@ -89,8 +81,8 @@ def planar_spec(name: str) -> WorldSpec:
         sensory_low=SENSORY_LOW.copy(),
         sensory_high=SENSORY_HIGH.copy(),
         spaces=spaces,
-        hierarchy=hierarchy,
-        tool_choice={4: (3, 6)},
+        hierarchy=TOOL_HIERARCHY,
+        tool_choice=dict(TOOL_CHOICE),
         behaviour=behaviour,
         exploration={"hand": (2, 5), "stick_1": (11, 14), "stick_2": (17, 20), "object": (21, 22)},
         exploration_bounds=(-2.0, 2.0, -2.0, 2.0),

@@ -95,3 +95,16 @@ class WorldSpec:
             return self.motor_low, self.motor_high
         sp = self.spaces[name]
         return sp.low, sp.high
+
+
+# The paper's six modules (DESIGN.md section 5), over spaces named hand, stick1, stick2,
+# object and boxes; any world that names its spaces so (2D and 3D do) reuses them.
+TOOL_HIERARCHY = (
+    Module(1, "arm", "motor", "hand"),
+    Module(2, "hand-stick1", "hand", "stick1"),
+    Module(3, "stick1-object", "stick1", "object"),
+    Module(4, "object-boxes", "object", "boxes"),
+    Module(5, "hand-stick2", "hand", "stick2"),
+    Module(6, "stick2-object", "stick2", "object"),
+)
+TOOL_CHOICE = {4: (3, 6)}   # module 4 reaches its S_object goal with stick 1 (3) or stick 2 (6)
