@@ -1,6 +1,5 @@
 """Suite files: the schema, the shipped suites, and every error (named file and key)."""
 import re
-from pathlib import Path
 
 import pytest
 

@@ -2,14 +2,13 @@
 report.md and the paper's figures (Table 1, Fig. 3-6), next to the published values."""
 from __future__ import annotations
 
-import json
 import os
 from pathlib import Path
 
 import numpy as np
 
 from ..experiment.atomic import write_atomic, write_json_atomic
-from . import figures, waves
+from . import figures
 from .behaviour import CATEGORIES
 from .stats import pairwise
 from .trials import TrialSummary, check_comparable, find_trial_files, load_summaries
