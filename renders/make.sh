@@ -1,16 +1,33 @@
 #!/usr/bin/env bash
-# Rebuild the gallery: one H-P-AMB trial in the MuJoCo world, then its first grasp, first
-# moved ball and first ball in a box, rendered off-screen (EGL). About 20 s on 2 cores.
-# The trial file goes to a temporary folder; only the pictures are kept here.
+# Rebuild the gallery: per world, one H-P-AMB trial, then its first grasp, first moved ball
+# and first ball in a box, rendered off-screen (EGL) from the world's own camera.
+#   bash renders/make.sh            # both galleries (about 2.5 minutes on 2 cores)
+#   bash renders/make.sh planar     # planar_tools only (about 20 s)
+#   bash renders/make.sh arm3d      # arm3d_tools only (docs/arm3d.md; about 2 minutes)
+# The trial files go to a temporary folder; only the pictures are kept here.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=${BIN:-.venv/bin}
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
-TRIAL=$TMP/h-p-amb_seed3.npz
-"$BIN/hacob-mj" trial --env planar_tools --condition H-P-AMB --iterations 6000 --seed 3 \
-    --out "$TRIAL" --no-progress
-"$BIN/hacob-mj" render --trial "$TRIAL" --event first-grasp --out renders/first_grasp.png
-"$BIN/hacob-mj" render --trial "$TRIAL" --event first-ball --out renders/first_ball.png
-"$BIN/hacob-mj" render --trial "$TRIAL" --event first-box --out renders/first_box.png
-"$BIN/hacob-mj" render --trial "$TRIAL" --event first-box --out renders/first_box.gif --width 240 --height 240
+
+# gallery WORLD ITERATIONS SEED PREFIX GIF_EVENT
+gallery() {
+    local trial="$TMP/$1_seed$3.npz"
+    "$BIN/hacob-mj" trial --env "$1" --condition H-P-AMB --iterations "$2" --seed "$3" \
+        --out "$trial" --no-progress
+    for event in grasp ball box; do
+        "$BIN/hacob-mj" render --trial "$trial" --event "first-$event" --out "renders/$4first_$event.png"
+    done
+    "$BIN/hacob-mj" render --trial "$trial" --event "first-$5" --out "renders/$4first_$5.gif" \
+        --width 240 --height 240
+}
+
+which=${1:-all}
+case "$which" in
+    planar|all) gallery planar_tools 6000 3 "" box ;;&
+    # seed 0's first ball in a box is iteration 24101
+    arm3d|all) gallery arm3d_tools 24100 0 arm3d_ ball ;;
+    planar) ;;
+    *) echo "usage: $0 [planar|arm3d|all]" >&2; exit 2 ;;
+esac
