@@ -118,3 +118,27 @@ def test_stars_and_mann_whitney():
     assert mann_whitney([3, 3, 3], [3, 3, 3])[1] == 1.0
     with pytest.raises(ValueError):
         mann_whitney([], [1])
+
+
+def test_abrupt_change_of_exactly_ten_points_counts():
+    # whole-percentage bins whose 10-bin mean rises by exactly 10: the convolution can give
+    # 9.999..., which must still count (DESIGN: "steps of 10 points or more")
+    from hacob_mj.analysis.abrupt import abrupt_changes
+    rng = np.random.default_rng(0)
+    missed = 0
+    for _ in range(300):
+        first = rng.integers(0, 60, 10)
+        second = rng.permutation(first + 10)
+        curve = np.concatenate([first, second]).astype(float)
+        missed += abrupt_changes(curve) != 1
+    assert missed == 0
+
+
+def test_bad_trial_files_are_named(tmp_path):
+    from hacob_mj.analysis.synthetic import synthetic_log
+    from hacob_mj.analysis.trials import load_summaries
+    log = synthetic_log(np.zeros(300, dtype=int))
+    log.meta["env"] = "no-such-world"
+    path = log.save(tmp_path / "trial-0.npz")
+    summaries, bad = load_summaries([path], skip_bad=True)
+    assert not summaries and len(bad) == 1 and str(path) in bad[0] and "no-such-world" in bad[0]

@@ -16,7 +16,9 @@ def abrupt_changes(curve: np.ndarray, window: int = WINDOW, step: float = STEP) 
     if curve.shape[0] < window:
         return 0
     mean = np.convolve(curve, np.ones(window) / window, mode="valid")[::window]
-    return int((np.abs(np.diff(mean)) >= step).sum())
+    # bins are whole percentages, so a step of exactly `step` is common: rounding keeps
+    # the convolution's last-bit error from turning 10.0 into 9.999...
+    return int((np.round(np.abs(np.diff(mean)), 9) >= step).sum())
 
 
 def trial_abrupt_changes(pct: np.ndarray, window: int = WINDOW, step: float = STEP) -> int:

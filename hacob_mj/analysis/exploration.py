@@ -41,19 +41,10 @@ def _keys(s: np.ndarray, spec: WorldSpec) -> dict[str, np.ndarray | None]:
     return keys
 
 
-def measures(spec: WorldSpec) -> tuple[str, ...]:
-    """Names of the exploration measures of a world, in report order."""
-    return tuple(spec.exploration) + ((BOX,) if spec.box_index is not None else ())
-
-
 def exploration(s: np.ndarray, spec: WorldSpec) -> dict[str, int]:
-    """Total exploration of a trial's outcomes ``s`` (n, d): cells per position, boxes."""
-    s = np.asarray(s)
-    out = {}
-    for name, keys in _keys(s, spec).items():
-        distinct = np.unique(keys)
-        out[name] = int((distinct >= 0).sum()) if name == BOX else int(distinct.size)
-    return out
+    """Total exploration of a trial's outcomes ``s`` (n, d): cells per position, boxes
+    (the last point of ``exploration_curves``)."""
+    return {name: int(c[-1]) for name, c in exploration_curves(s, spec, [len(s)]).items()}
 
 
 def exploration_curves(s: np.ndarray, spec: WorldSpec, at: np.ndarray) -> dict[str, np.ndarray]:

@@ -11,7 +11,7 @@ from ..experiment.atomic import write_atomic, write_json_atomic
 from . import figures
 from .behaviour import CATEGORIES
 from .stats import pairwise
-from .trials import TrialSummary, check_comparable, find_trial_files, load_summaries
+from .trials import PATTERN, TrialSummary, check_comparable, find_trial_files, load_summaries
 
 PAPER_ORDER = ("F-RmB", "F-RGB", "H-RMB", "H-P-AMB", "H-GR-AMB", "H-P-AMB-CTC")
 # Table 1 of the paper: trials validating the criteria (of 100) and median abrupt changes
@@ -160,7 +160,7 @@ def analyze(run_dir: str | os.PathLike, out: str | os.PathLike | None = None,
     run_dir = Path(run_dir)
     files = find_trial_files(run_dir)
     if not files:
-        raise ValueError(f"no trial files ({'trial-*.npz'}) under {run_dir}")
+        raise ValueError(f"no trial files ({PATTERN}) under {run_dir}")
     summaries, skipped = load_summaries(files, skip_bad=skip_bad)
     if not summaries:
         raise ValueError(f"no readable trial file under {run_dir}: " + "; ".join(skipped))

@@ -12,6 +12,7 @@ import numpy as np
 
 from .. import envs
 from ..experiment.log import TrialLog
+from .behaviour import _moved
 
 SHIFT = 0.1
 
@@ -19,9 +20,7 @@ SHIFT = 0.1
 def _enforce(s: np.ndarray, entries, moved: np.ndarray, tolerance: float) -> None:
     for index, rest in entries:
         s[~moved, index] = rest
-    away = np.zeros(s.shape[0], dtype=bool)
-    for index, rest in entries:
-        away |= np.abs(s[:, index] - rest) > tolerance
+    away = _moved(s, entries, tolerance)
     index, rest = entries[0]
     s[moved & ~away, index] = rest + SHIFT
 
@@ -59,7 +58,8 @@ def synthetic_log(codes, *, env: str = "planar_tools_kinematic", condition: str 
         babbling_module=np.where(np.arange(n) < bootstrap, -1, 1), interests=interests,
         tool_iteration=np.asarray(it), tool_goal=np.asarray(goal), tool_choice=np.asarray(choice),
         meta={"version": 1, "env": env, "condition": condition, "seed": seed,
-              "iterations": n - bootstrap, "bootstrap": bootstrap, "config": {"synthetic": True}},
+              "iterations": n - bootstrap, "bootstrap": bootstrap, "config": {"synthetic": True},
+              "modules": [1] if flat else [m.number for m in spec.hierarchy][:k]},
     )
 
 

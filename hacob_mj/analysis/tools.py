@@ -26,14 +26,12 @@ def tool_choice_map(log: TrialLog, spec: WorldSpec) -> dict:
 
 def interests_over_time(log: TrialLog, spec: WorldSpec, every: int = 100) -> dict:
     """Module interests sampled every ``every`` episodes, with the module names (from the
-    log's ``modules`` meta when present; one column for flat conditions)."""
+    log's ``modules`` meta, which the trial runner writes; one column for flat conditions)."""
     interests = np.asarray(log.interests, dtype=float)
     if interests.ndim != 2:
         raise ValueError(f"interests must be 2-D, got shape {interests.shape}")
     rows = np.arange(every - 1, interests.shape[0], every) if interests.shape[0] >= every else np.array([interests.shape[0] - 1])
     numbers = log.meta.get("modules")
-    if numbers is None and interests.shape[1] == len(spec.hierarchy):
-        numbers = [m.number for m in spec.hierarchy]
     if numbers is not None and len(numbers) == interests.shape[1] and interests.shape[1] > 1:
         names = [f"{n}: {spec.module(int(n)).name}" for n in numbers]
     else:

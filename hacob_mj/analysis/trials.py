@@ -16,8 +16,8 @@ import numpy as np
 from .. import envs
 from ..experiment import log as trial_log
 from .abrupt import trial_abrupt_changes
-from .behaviour import behaviour, behaviour_curves, late_percentages
-from .exploration import exploration, exploration_curves
+from .behaviour import OBJECT, behaviour, behaviour_curves, late_percentages
+from .exploration import exploration_curves
 from .tools import interests_over_time, tool_choice_map
 from .waves import criteria
 
@@ -67,20 +67,21 @@ def summarize(log: trial_log.TrialLog, path: Path, keep_detail: bool = False) ->
     codes = behaviour(s, spec.behaviour)
     centres, pct = behaviour_curves(codes)
     iterations = int(meta.get("iterations", log.n))
-    at = np.unique(np.linspace(0, log.n, CURVE_POINTS).round().astype(np.int64))
+    at = np.unique(np.linspace(0, log.n, CURVE_POINTS).round().astype(np.int64))   # ends at n
+    curves = exploration_curves(s, spec, at)
     summary = TrialSummary(
         path=path, env=spec.name, condition=str(meta.get("label", meta["condition"])),
         base_condition=str(meta["condition"]), seed=int(meta.get("seed", -1)),
         iterations=iterations, bootstrap=int(meta.get("bootstrap", 0)), n=log.n,
         centres=centres, pct=pct, abrupt_changes=trial_abrupt_changes(pct),
-        waves=criteria(centres, *pct), exploration=exploration(s, spec),
-        exploration_at=at, exploration_curve=exploration_curves(s, spec, at),
+        waves=criteria(centres, *pct), exploration={name: int(c[-1]) for name, c in curves.items()},
+        exploration_at=at, exploration_curve=curves,
         late_pct=late_percentages(codes, iterations),
     )
     if keep_detail:
         ix, iy = spec.exploration["object"]
         summary.detail = {"object": s[:, [ix, iy]].astype(np.float32),
-                          "object_moved": codes == 2,
+                          "object_moved": codes == OBJECT,
                           "interests": interests_over_time(log, spec),
                           "tools": tool_choice_map(log, spec),
                           "bounds": spec.exploration_bounds}
@@ -105,7 +106,8 @@ def load_summaries(files: list[Path], skip_bad: bool = False) -> tuple[list[Tria
         try:
             summary = summarize(trial_log.load(path), path, keep_detail=True)
         except (ValueError, KeyError) as err:
-            bad.append(str(err.args[0] if err.args else err))
+            msg = str(err.args[0] if err.args else err)
+            bad.append(msg if str(path) in msg else f"{path}: {msg}")
             continue
         held = best.get(summary.condition)
         if held is None or _detail_rank(summary) < _detail_rank(held):

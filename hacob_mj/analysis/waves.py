@@ -98,7 +98,7 @@ def criteria(iterations, hand, stick, object, *, window: float = WINDOW, step: f
     steps = [np.abs(np.diff(ms[ks:])) if ks is not None else np.zeros(0),
              np.abs(np.diff(mo[ko:])) if ko is not None else np.zeros(0)]
     out["largest_step"] = float(max((st.max() for st in steps if st.size), default=0.0))
-    out["smooth"] = bool(out["largest_step"] < step)
+    out["smooth"] = bool(round(out["largest_step"], 9) < step)   # see abrupt.py on rounding
     out["valid"] = bool(out["levels"] and out["order"] and out["smooth"])
     return out
 
