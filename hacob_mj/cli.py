@@ -8,10 +8,12 @@ import importlib
 import os
 import sys
 
-# One BLAS thread: a trial is sequential, parallelism is across trials (hacob-mj run), and
-# multi-threaded BLAS on small products was measured 10-20x slower on a busy machine.
-# It must be set before numpy is first imported, hence here.
-for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+from hacob_mj import THREAD_VARS  # noqa: E402 (no numpy import there)
+
+# One BLAS thread (multi-threaded BLAS on small products was measured 10-20x slower on a
+# busy machine); it must be set before numpy is first imported, hence here. A value the
+# user set is kept.
+for _var in THREAD_VARS:
     os.environ.setdefault(_var, "1")
 
 COMMANDS = ("list", "trial", "run", "analyze", "render", "bench")

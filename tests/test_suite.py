@@ -214,6 +214,15 @@ def test_smoke_suite_end_to_end_with_report(tmp_path, capsys):
     capsys.readouterr()
     assert main(["run", "smoke", "--out", str(out), "--no-progress", "--no-report"]) == 0
     assert "6 of 6 trials already complete" in capsys.readouterr().err
+    # a foreign trial in the folder (another suite's, another length) stays out of the report
+    stray = trial_log.load(out / "H-RMB/trial-0.npz")
+    stray.meta["iterations"] -= 100
+    for name in ("m", "s", "babbling_module", "interests"):
+        setattr(stray, name, getattr(stray, name)[:-100])
+    stray.save(out / "other" / "trial-9.npz")
+    assert main(["run", "smoke", "--out", str(out), "--no-progress"]) == 0
+    report = json.loads((out / "report.json").read_text())
+    assert sorted(report["conditions"]) == names and report["conditions"]["H-RMB"]["trials"] == 1
 
 
 def test_relabelled_condition_is_its_own_trial(tmp_path):

@@ -56,6 +56,10 @@ class Condition:
     def __post_init__(self):
         _validate(self)
 
+    def as_dict(self) -> dict:
+        """Every field: what a trial records as its configuration (and resume compares)."""
+        return dataclasses.asdict(self)
+
 
 _FIELDS = {f.name: f for f in dataclasses.fields(Condition)}
 

@@ -150,15 +150,16 @@ def render_markdown(report: dict) -> str:
 
 
 def analyze(run_dir: str | os.PathLike, out: str | os.PathLike | None = None,
-            skip_bad: bool = False) -> dict:
-    """Analyse every trial file under ``run_dir`` (recursively) and write report.json,
-    report.md and the figures into ``out`` (default ``run_dir``). Returns the report.
+            skip_bad: bool = False, files: list | None = None) -> dict:
+    """Analyse every trial file under ``run_dir`` (recursively), or only ``files`` (a
+    suite's planned trials), and write report.json, report.md and the figures into
+    ``out`` (default ``run_dir``). Returns the report.
 
     Trials of different lengths or worlds are refused (ValueError naming them); so are
     unreadable or incomplete files, unless ``skip_bad``, which lists them in the report.
     """
     run_dir = Path(run_dir)
-    files = find_trial_files(run_dir)
+    files = find_trial_files(run_dir) if files is None else [Path(f) for f in files]
     if not files:
         raise ValueError(f"no trial files ({PATTERN}) under {run_dir}")
     summaries, skipped = load_summaries(files, skip_bad=skip_bad)

@@ -33,14 +33,11 @@ def add_parser(sub) -> None:
     p.set_defaults(func=main)
 
 
-def _report(out: Path) -> int:
+def _report(out: Path, files: list[Path]) -> int:
+    """The report of this suite's trials (not of other files the folder may hold)."""
+    from ..analysis.report import analyze
     try:
-        from ..analysis.report import analyze
-    except ImportError as err:
-        print(f"report: not available in this build ({err})", file=sys.stderr)
-        return 1
-    try:
-        analyze(out)
+        analyze(out, files=[f for f in files if f.exists()])
     except (ValueError, KeyError, FileNotFoundError) as err:
         print(f"report: error: {err}", file=sys.stderr)
         return 1
@@ -86,5 +83,5 @@ def main(args) -> int:
               file=sys.stderr)
     status = 0 if outcome.ok else 1
     if not args.no_report and outcome.done + outcome.reused > 0:
-        status = max(status, _report(outcome.out_dir))
+        status = max(status, _report(outcome.out_dir, outcome.files))
     return status

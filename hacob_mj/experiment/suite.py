@@ -44,19 +44,18 @@ from multiprocessing.connection import wait as mp_wait
 from pathlib import Path
 from typing import Any, Callable
 
-from .. import __version__
+from .. import THREAD_VARS, __version__
 from ..registry import Suite
 from . import log as trial_log
 from .atomic import write_json_atomic
 
 #: the trial function the executors call, as "module:function" so that it can be named in
-#: another process or on another machine. Signature: ``fn(task, on_progress) -> trial``
-#: where ``trial.save(path)`` writes the trial log and ``on_progress(n)`` reports n more
-#: finished episodes.
+#: another process or on another machine. Signature: ``fn(task, on_progress) -> trial``,
+#: a ``TrialLog`` or a ``Trial`` (whose ``log`` is saved and whose wall time is recorded);
+#: ``on_progress(n)`` reports n more finished episodes.
 DEFAULT_TRIAL = "hacob_mj.experiment.suite:learner_trial"
 
-BLAS_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
-             "BLIS_NUM_THREADS", "VECLIB_MAXIMUM_THREADS", "NUMEXPR_NUM_THREADS")
+BLAS_VARS = THREAD_VARS
 MANIFEST = "manifest.json"
 LOCK = ".hacob-mj.lock"
 PROGRESS_INTERVAL_S = 0.25
@@ -84,16 +83,7 @@ class TrialTask:
 def planned_config(condition: str, overrides: dict) -> dict:
     """The full configuration the learner will record in the trial's meta."""
     from ..agent.conditions import make_condition
-    return _config_dict(make_condition(condition, dict(overrides)))
-
-
-def _config_dict(cond) -> dict:
-    if hasattr(cond, "to_dict"):
-        return cond.to_dict()
-    from dataclasses import asdict, is_dataclass
-    if is_dataclass(cond):
-        return asdict(cond)
-    return dict(cond)
+    return make_condition(condition, dict(overrides)).as_dict()
 
 
 def learner_trial(task: TrialTask, on_progress: Callable[[int], None]):
@@ -207,11 +197,11 @@ def execute(task: TrialTask, out_dir: str | os.PathLike, trial_ref: str,
             raise FileNotFoundError(f"output folder {out_dir} is not visible on host "
                                     f"{socket.gethostname()} (a cluster needs a shared filesystem)")
         trial = resolve_trial_fn(trial_ref)(task, on_progress or (lambda n: None))
-        trial.save(path)
         # the learner's own time if it measured it, else ours (the sidecar, not the npz)
         wall = float(getattr(trial, "wall_time_s", time.perf_counter() - t0))
         # CPU time: what the trial costs, whatever else the machine was doing meanwhile
         cpu = time.process_time() - cpu0
+        getattr(trial, "log", trial).save(path)
         trial_log.save_timing(path, wall, cpu_time_s=cpu, host=socket.gethostname(),
                               episodes=task.episodes)
         return {"status": "done", "wall_time_s": wall, "cpu_time_s": cpu, "host": socket.gethostname()}
@@ -380,6 +370,7 @@ class SuiteOutcome:
     done: int
     failed: list[tuple[TrialTask, dict]]
     wall_time_s: float
+    files: list[Path]          # the planned trial files (the report covers these, no others)
 
     @property
     def ok(self) -> bool:
@@ -525,4 +516,5 @@ def run_suite(suite: Suite, out_dir: str | os.PathLike, *, workers: int | None =
             tracker.close()
     done = tracker.n_finished - len(tracker.failed)
     return SuiteOutcome(out_dir=out_dir, manifest=tracker.path, planned=len(tasks), reused=reused,
-                        done=done, failed=tracker.failed, wall_time_s=time.perf_counter() - t0)
+                        done=done, failed=tracker.failed, wall_time_s=time.perf_counter() - t0,
+                        files=[out_dir / t.relpath for t in tasks])

@@ -7,7 +7,6 @@ time goes in the timing sidecar, not in the file).
 """
 from __future__ import annotations
 
-import dataclasses
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,7 +30,7 @@ class Trial:
     def save(self, path) -> Path:
         """Write the trial file (atomic) and its timing sidecar."""
         out = self.log.save(path)
-        save_timing(out, self.wall_time_s, n=self.log.n)
+        save_timing(out, self.wall_time_s, episodes=self.log.n)
         return out
 
 
@@ -125,7 +124,7 @@ def run_trial(env, condition, iterations: int, seed: int, overrides: dict | None
             "seed": seed,
             "iterations": iterations,
             "bootstrap": cond.bootstrap,
-            "config": dataclasses.asdict(cond),
+            "config": cond.as_dict(),
             "modules": [int(x) for x in numbers],
         },
     )
