@@ -210,6 +210,8 @@ def test_magnets_checked_in_order_and_ball_stays_caught(world):
     ball = data.xpos[rules.ball_body].copy()
     for i, offset in ((0, [0.05, 0.0, 0.0]), (1, [0.0, -0.03, 0.0])):
         translate_body(model, data, rules.stick_body[i], ball + offset - data.site_xpos[rules.magnet_site[i]])
+    # only held sticks' magnets move, so only they are checked: as if both were held
+    rules.held, rules.n_held = [True, True], 2
     mujoco.mj_kinematics(model, data)
     rules.after_physics()
     assert rules.caught_by == 0

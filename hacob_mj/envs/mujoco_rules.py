@@ -137,6 +137,7 @@ class ToolRules:
         self.gripper_state = 0.0
         self.closing = False
         self.held = [False] * self._n
+        self.n_held = 0
         self.caught_by = -1
 
     def before_physics(self) -> None:
@@ -154,7 +155,9 @@ class ToolRules:
         """After stepping (positions up to date): grasp on closing, then the magnets."""
         if self.closing:
             self._grasp()
-        if self.caught_by < 0:
+        # only a held stick's magnet moves (a released one is stopped, and was checked at
+        # its last held step), so with none held there is nothing to catch
+        if self.caught_by < 0 and self.n_held:
             self._magnets()
 
     # ---------------------------------------------------------------- the rules
@@ -168,6 +171,7 @@ class ToolRules:
                 self.place_stick(i)
                 self._activate(self.grasp_weld[i])
                 self.held[i] = True
+                self.n_held += 1
                 mujoco.mj_forward(self.model, self.data)
 
     def _magnets(self) -> None:
@@ -187,6 +191,7 @@ class ToolRules:
         split step (dm_control's ``mj_step2`` after ``mj_step1``) sees the change too."""
         self.data.eq_active[self.grasp_weld[i]] = 0
         self.held[i] = False
+        self.n_held -= 1
         self.stop_stick(i)
         mujoco.mj_forward(self.model, self.data)
 

@@ -146,8 +146,11 @@ class MujocoToolWorld(World):
                 ctrl[:] = ctrl_traj[t]
                 before()
                 step(model, data, nsub)
-                kinematics(model, data)
-                after()
+                # positions are needed only by the rules (a closing step, a held stick), at
+                # a sample step and for on_step; elsewhere the hand's move can go unread
+                if rules.closing or rules.n_held or t == stop or on_step is not None:
+                    kinematics(model, data)
+                    after()
                 if on_step is not None:
                     on_step(t)
                 t += 1
