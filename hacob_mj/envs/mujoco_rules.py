@@ -108,6 +108,9 @@ class ToolRules:
             self._check_weld(self.grasp_weld[i], self.gripper_body, self.stick_body[i])
             self._check_weld(self.magnet_weld[i], self.stick_body[i], self.ball_body)
         self.welds = np.array(self.grasp_weld + self.magnet_weld)
+        # activation rewrites the welds' eq_data (the relative pose to hold); reset puts
+        # back what the MJCF declared
+        self._eq_data0 = model.eq_data[self.welds].copy()
         self._grasp_r = config.grasp_radius
         self._magnet_r = config.magnet_radius
         self._n = n
@@ -132,8 +135,10 @@ class ToolRules:
 
     # ---------------------------------------------------------------- episode state
     def reset(self) -> None:
-        """Episode start: all welds off, gripper state 0, nothing held, ball free."""
+        """Episode start: all welds off (with the MJCF's eq_data), gripper state 0,
+        nothing held, ball free."""
         self.data.eq_active[self.welds] = 0
+        self.model.eq_data[self.welds] = self._eq_data0
         self.gripper_state = 0.0
         self.closing = False
         self.held = [False] * self._n

@@ -99,8 +99,6 @@ class MujocoToolWorld(World):
         if self.sample_steps[-1] != N_STEPS - 1 or list(self.sample_steps) != sorted(set(self.sample_steps)):
             raise ValueError(f"sample steps must increase and end with the last step {N_STEPS - 1}; "
                              f"got {self.sample_steps}")
-        # the eq_data the MJCF declared; welds rewrite it at activation, reset restores it
-        self._eq_data0 = self.model.eq_data.copy()
 
     # ------------------------------------------------------------------ layout hooks
     def _sample(self, k: int, out: np.ndarray) -> None:  # pragma: no cover - abstract
@@ -126,7 +124,6 @@ class MujocoToolWorld(World):
     def reset(self) -> None:
         """Everything at rest: qpos0, zero velocities, welds off, rule state cleared."""
         mujoco.mj_resetData(self.model, self.data)
-        self.model.eq_data[:] = self._eq_data0
         self.rules.reset()
         mujoco.mj_forward(self.model, self.data)
 
@@ -162,11 +159,8 @@ class MujocoToolWorld(World):
         traj = dmp_commands(M, self.n_dmps)          # (n, 50, d)
         ctrl = np.ascontiguousarray(traj[:, :, self.command_of_actuator])       # (n, 50, nu)
         out = np.empty((M.shape[0], self.sensory_dim))
-        try:
-            for e in range(M.shape[0]):
-                self._episode(ctrl[e], out[e], e)
-        finally:
-            self.model.eq_data[:] = self._eq_data0
+        for e in range(M.shape[0]):
+            self._episode(ctrl[e], out[e], e)
         self._finish_batch(out)
         return out
 
@@ -217,11 +211,7 @@ class MujocoToolWorld(World):
                 on_step(t, model, data)
 
         out = np.empty((1, self.sensory_dim))
-        try:
-            self.reset()
-            self._episode(cmd[:, self.command_of_actuator], out[0], 0, on_step=record)
-        finally:
-            self.model.eq_data[:] = self._eq_data0
+        self._episode(cmd[:, self.command_of_actuator], out[0], 0, on_step=record)   # from rest
         self._finish_batch(out)
         rec["outcome"] = np.clip(out[0], self.spec.sensory_low, self.spec.sensory_high)
         return rec

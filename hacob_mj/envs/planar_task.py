@@ -63,7 +63,6 @@ class PlanarToolsTask(base.Task):
         super().__init__(random=random)
         self._config = rules
         self._rules: ToolRules | None = None
-        self._eq_data0: np.ndarray | None = None
         self._command_of_actuator: np.ndarray | None = None
 
     def rules(self, physics) -> ToolRules:
@@ -71,7 +70,6 @@ class PlanarToolsTask(base.Task):
         model, data = physics.model.ptr, physics.data.ptr
         if self._rules is None or self._rules.data is not data or self._rules.model is not model:
             self._rules = ToolRules(model, data, self._config)
-            self._eq_data0 = model.eq_data.copy()
             self._command_of_actuator = actuator_map(model)
         return self._rules
 
@@ -83,7 +81,6 @@ class PlanarToolsTask(base.Task):
     def initialize_episode(self, physics):
         """Rest state of everything (physics.reset_context has already reset MjData)."""
         rules = self.rules(physics)
-        physics.model.ptr.eq_data[:] = self._eq_data0
         rules.reset()
         super().initialize_episode(physics)
 
