@@ -376,6 +376,6 @@ def test_render_bench_reports_its_figures():
 
     from hacob_mj.render import bench
 
-    out = bench.run(Namespace(render_size=32, render_frames=3, render_repeats=1, render_world="planar_tools"))
+    out = bench.run(Namespace(render_size=32, render_frames=3, render_repeats=1))
     assert out["backend"] == BACKEND and out["size"] == 32
     assert out["render_fps"] > 0 and out["episode_fps"] > 0 and out["filmstrip_s"] > 0

@@ -19,7 +19,6 @@ def add_arguments(p) -> None:
     p.add_argument("--render-size", type=int, default=480, help="render: square frame size (default 480)")
     p.add_argument("--render-frames", type=int, default=100, help="render: frames per timing (default 100)")
     p.add_argument("--render-repeats", type=int, default=3, help="render: timings, best kept (default 3)")
-    p.add_argument("--render-world", default="planar_tools", help="render: the MuJoCo world (default planar_tools)")
 
 
 def _best(fn, repeats: int) -> float:
@@ -47,7 +46,7 @@ def run(args) -> dict:
     size = getattr(args, "render_size", 480)
     n = getattr(args, "render_frames", 100)
     repeats = getattr(args, "render_repeats", 3)
-    world = envs.load(getattr(args, "render_world", "planar_tools"))
+    world = envs.load("planar_tools")       # M_DEMO is one of its episodes
     with EpisodeRenderer(world.model, size, size) as renderer:
         record_episode(world, M_DEMO, renderer, steps=[25])        # warm up; leaves a mid-movement state
         mujoco.mj_forward(world.model, world.data)

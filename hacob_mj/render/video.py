@@ -44,12 +44,7 @@ def encode_video(frames: np.ndarray, suffix: str, fps: float) -> bytes:
 
 
 def _write(path, data: bytes) -> Path:
-    path = write_atomic(path, lambda fh: fh.write(data))
-    # the temporary file was private (0600); a picture is for sharing: honour the umask
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(path, 0o666 & ~umask)
-    return path
+    return write_atomic(path, lambda fh: fh.write(data))   # with the umask's mode
 
 
 def write_video(path: str | os.PathLike, frames: np.ndarray, fps: float = 25.0) -> Path:
