@@ -125,18 +125,18 @@ def test_backend_refuses_mujoco_imported_on_screen(monkeypatch):
 
 def test_rendering_leaves_the_episode_unchanged(world, ball):
     assert ball.frames.shape == (50, SIZE, SIZE, 3) and ball.frames.dtype == np.uint8
-    np.testing.assert_array_equal(ball.outcome["outcome"], world.execute(M_BALL))
+    np.testing.assert_array_equal(ball.episode["outcome"], world.execute(M_BALL))
 
 
 def test_ball_pixels_are_where_the_ball_is(world, ball):
-    assert behaviour_of(world, ball.outcome["outcome"]) == OBJECT
+    assert behaviour_of(world, ball.episode["outcome"]) == OBJECT
     g = geom_id(world, "ball")
     radius = world.model.geom_size[g][0]
     centres = []
     for k, step in enumerate(ball.steps):
         view, img = ball.views[k], ball.frames[k]
         centre = ball.geom_xpos[step - 1, g]
-        np.testing.assert_allclose(centre[:2], ball.outcome["ball"][step - 1], atol=1e-9)
+        np.testing.assert_allclose(centre[:2], ball.episode["ball"][step - 1], atol=1e-9)
         px = view.project(centre[None])[0]
         r_px = np.linalg.norm(view.project((centre + [radius, 0, 0])[None])[0] - px)
         mask = yellow(img)
@@ -161,8 +161,8 @@ def test_ball_pixels_from_a_free_camera(world):
 
 
 def test_grasped_stick_moves_with_the_arm(world, grasp):
-    assert behaviour_of(world, grasp.outcome["outcome"]) == STICK
-    held = np.flatnonzero(grasp.outcome["held"][:, 0]) + 1    # 1-based steps holding stick 1
+    assert behaviour_of(world, grasp.episode["outcome"]) == STICK
+    held = np.flatnonzero(grasp.episode["held"][:, 0]) + 1    # 1-based steps holding stick 1
     assert held.size >= 10 and held[-1] == 50
     g = geom_id(world, "stick1")
     stick_body = mujoco.mj_name2id(world.model, mujoco.mjtObj.mjOBJ_BODY, "stick1")
@@ -181,7 +181,7 @@ def test_grasped_stick_moves_with_the_arm(world, grasp):
         assert np.linalg.norm(seen[b] - seen[a]) > 5, (a, b)
         for step in (a, b):
             view = grasp.views[step - 1]
-            hand = view.project(np.r_[grasp.outcome["hand"][step - 1], 0.0][None])[0]
+            hand = view.project(np.r_[grasp.episode["hand"][step - 1], 0.0][None])[0]
             handle = view.project(grasp.body_xpos[step - 1, stick_body][None])[0]
             assert np.linalg.norm(hand - handle) < 1.0
             # the blue stick starts at the gripper: blue pixels within a few pixels of it
@@ -206,7 +206,7 @@ def test_filmstrip_has_the_three_poses_with_faded_ghosts(world, grasp):
             xy = view.project(rec.geom_xpos[step - 1, gid][None])[0]
             value = at(panel, xy)
             assert value.max() < 125 and value.max() - value.min() < 12, (step, gid, value)
-        hands.append(view.project(np.r_[rec.outcome["hand"][step - 1], 0.0][None])[0])
+        hands.append(view.project(np.r_[rec.episode["hand"][step - 1], 0.0][None])[0])
         # the key pose is drawn over its ghosts: every dark arm pixel of the plain frame
         dark = grey(plain) & (plain.max(axis=-1) < 90)
         dark[:label_rows] = False

@@ -137,7 +137,7 @@ def _render(args, out, kind, world_name, m, what, logged, backend) -> int:
         record = frames(world, clipped, args.width, args.height, camera)
         write_video(out, record.frames, args.fps)
         shown = f"{len(record.frames)} frames at {args.fps:g} fps"
-    s = np.asarray(record.outcome["outcome"] if isinstance(record.outcome, dict) else record.outcome)
+    s = np.asarray(record.episode["outcome"])
     print(f"{out}: {shown}, {args.width}x{args.height}, {what}, world {world_name}, MUJOCO_GL={backend}")
     if not np.array_equal(clipped, m):
         print("note: motor values outside the bounds were clipped, as the world does")

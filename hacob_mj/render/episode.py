@@ -27,7 +27,7 @@ class EpisodeRecord:
     """What an episode looked like: frames at ``steps`` (1-based) and every geom's pose."""
 
     m: np.ndarray
-    outcome: object                   # whatever run_episode returned (the outcome s)
+    episode: dict                     # run_episode's per-step records and its outcome
     steps: np.ndarray                 # (k,) 1-based step of each frame
     frames: np.ndarray                # (k, height, width, 3) uint8
     views: list[View]                 # the camera of each frame
@@ -186,10 +186,10 @@ def record_episode(world, m, renderer: EpisodeRenderer, steps: Iterable[int] | N
             views.append(view)
             ghost_steps.append(schedule[step])
 
-    outcome = world.run_episode(np.asarray(m, dtype=float), on_step=on_step)
+    episode = world.run_episode(np.asarray(m, dtype=float), on_step=on_step)
     if seen != list(range(1, N_STEPS + 1)):
         raise ValueError(f"run_episode called on_step for steps {seen[:3]}...{seen[-3:]}, "
                          f"expected each of 1..{N_STEPS} once, in order")
-    return EpisodeRecord(m=np.asarray(m, dtype=float), outcome=outcome, steps=np.array(steps),
+    return EpisodeRecord(m=np.asarray(m, dtype=float), episode=episode, steps=np.array(steps),
                          frames=np.stack(frames), views=views, body_xpos=body_xpos,
                          geom_xpos=geom_xpos, geom_xmat=geom_xmat, ghost_steps=ghost_steps)
