@@ -26,13 +26,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name in COMMANDS:
-        try:
-            module = importlib.import_module(f"hacob_mj.commands.{name}")
-        except ModuleNotFoundError as err:
-            if err.name != f"hacob_mj.commands.{name}":
-                raise
-            continue  # sub-command not built yet
-        module.add_parser(sub)
+        importlib.import_module(f"hacob_mj.commands.{name}").add_parser(sub)
     return parser
 
 

@@ -22,10 +22,7 @@ def add_parser(sub) -> None:
     p.add_argument("sections", nargs="*", metavar="SECTION", help=f"which to run (default: all of {', '.join(SECTIONS)})")
     p.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     for name in SECTIONS:
-        try:
-            module = _load(name)
-        except ModuleNotFoundError:
-            continue
+        module = _load(name)
         if hasattr(module, "add_arguments"):
             module.add_arguments(p)
     p.set_defaults(func=main)
@@ -46,13 +43,8 @@ def main(args) -> int:
             sections.remove("render")
     results = {}
     for name in sections:
-        try:
-            module = _load(name)
-        except ModuleNotFoundError:
-            print(f"[{name}] not available in this build")
-            continue
         print(f"== {name} ==")
-        results[name] = module.run(args)
+        results[name] = _load(name).run(args)
     if args.json:
         with open(args.json, "w") as fh:
             json.dump(results, fh, indent=2)

@@ -12,10 +12,7 @@ def add_parser(sub) -> None:
 def _conditions() -> tuple[list[tuple[str, str]], str]:
     """(name, what it is) per condition, and the overridable parameters with defaults."""
     import dataclasses
-    try:
-        from ..agent.conditions import CONDITIONS
-    except ImportError as err:
-        return [("(learner not available)", str(err))], ""
+    from ..agent.conditions import CONDITIONS
     rows = []
     for name, c in CONDITIONS.items():
         if c.architecture == "flat":
@@ -56,7 +53,7 @@ def main(args) -> int:
     for name in suite_names():
         try:
             s = load_suite(name)
-        except (ValueError, KeyError, ImportError) as err:
+        except (ValueError, KeyError) as err:
             print(f"  {name:24s} INVALID: {err}")
             continue
         shape = (f"{s.world}, {len(s.conditions)} conditions x {len(s.seeds)} trials x "

@@ -22,7 +22,8 @@ def parse_set(items: list[str] | None) -> dict:
 def add_parser(sub) -> None:
     p = sub.add_parser("trial", help="run one trial (bootstrap + iterations) to an .npz file")
     p.add_argument("--env", default="planar_tools", help="world name (default: planar_tools)")
-    p.add_argument("--condition", required=True, help="F-RmB, F-RGB, H-RMB, H-P-AMB, H-GR-AMB or H-P-AMB-CTC")
+    from ..agent.conditions import CONDITIONS
+    p.add_argument("--condition", required=True, help=f"one of {', '.join(CONDITIONS)}")
     p.add_argument("--iterations", type=int, default=100000, help="iterations after the bootstrap (default 100000)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", required=True, help="the .npz to write (a .timing.json goes beside it)")
