@@ -16,6 +16,9 @@ Window and step were calibrated against the authors' verdicts on 300 of their tr
 (``docs/waves-calibration.md``); 10 % and 1000 iterations are the paper's. The hand curve
 is not judged (its fall when tools are first used is abrupt in trials the authors
 accepted). Trials shorter than two windows cannot show the pattern and are rejected.
+Two consequences of the windows: the 1000-iteration gap amounts to "the object rises in a
+later window than the stick", and the paper's "from 0" is not checked (a curve already
+above its rise level in the first window rises there).
 """
 from __future__ import annotations
 
