@@ -53,15 +53,18 @@ def test_learning_set_is_chain_plus_ancestors(episodes):
         plan = L.plan(rng, module=L.position(number))
         assert numbers(L, plan.learners) == want, number
         assert int(L.numbers[plan.babbling]) == number
-    seen = set()
-    for _ in range(60):
-        plan = L.plan(rng, module=L.position(4))
-        chain = [int(L.numbers[p]) for p, _ in plan.chain]
-        assert chain in ([4, 3, 2, 1], [4, 6, 5, 1])
-        assert numbers(L, plan.learners) == sorted(chain)
-        assert len(plan.tools) == 1 and int(L.numbers[plan.tools[0][2]]) == chain[1]
-        seen.add(chain[1])
-    assert seen == {3, 6}    # the ball never moved in 400 random episodes: a tie every time
+    # the ball never moved in 400 random episodes: the tools tie every time, won by
+    # module 3 as in 2016, or either with random tool ties
+    for L, tools in ((L, {3}), (filled(episodes=episodes, tool_tie_rule="random"), {3, 6})):
+        seen = set()
+        for _ in range(60):
+            plan = L.plan(rng, module=L.position(4))
+            chain = [int(L.numbers[p]) for p, _ in plan.chain]
+            assert chain in ([4, 3, 2, 1], [4, 6, 5, 1])
+            assert numbers(L, plan.learners) == sorted(chain)
+            assert len(plan.tools) == 1 and int(L.numbers[plan.tools[0][2]]) == chain[1]
+            seen.add(chain[1])
+        assert seen == tools
 
 
 def test_bootstrap_teaches_everyone_and_learn_stores_observations(episodes):
@@ -100,7 +103,7 @@ def test_noise_only_at_the_motor_module(episodes):
 
 def test_tool_choice_more_competent_and_its_ties():
     def chooser(tie_rule="random"):
-        L = Learner(SPEC, make_condition("H-P-AMB", {"tie_rule": tie_rule}))
+        L = Learner(SPEC, make_condition("H-P-AMB", {"tool_tie_rule": tie_rule, "tool_query": "direct"}))
         return L, L.modules[L.position(4)], L.modules[L.position(3)], L.modules[L.position(6)]
 
     L, m4, m3, m6 = chooser()
@@ -145,10 +148,14 @@ def frequencies(L, rng, n):
      0.1 / 6 + 0.9 * np.array([0.1, 0.2, 0.3, 0.0, 0.0, 0.4])),
     ("H-P-AMB", [0.0] * 6, np.full(6, 1 / 6)),
     ("H-GR-AMB", [0.1, 0.2, 0.3, 0.0, 0.0, 0.4], 0.1 / 6 + 0.9 * np.eye(6)[5]),
-    ("H-GR-AMB", [0.4, 0.2, 0.3, 0.0, 0.0, 0.4], 0.1 / 6 + 0.45 * (np.eye(6)[0] + np.eye(6)[5])),
+    ("H-GR-AMB", [0.4, 0.2, 0.3, 0.0, 0.0, 0.4], 0.1 / 6 + 0.9 * np.eye(6)[0]),   # 2016: lowest number
+    ("H-GR-AMB-random-ties", [0.4, 0.2, 0.3, 0.0, 0.0, 0.4], 0.1 / 6 + 0.45 * (np.eye(6)[0] + np.eye(6)[5])),
 ])
 def test_model_babbling_probabilities(condition, weights, want):
-    L = Learner(SPEC, make_condition(condition))
+    if condition == "H-GR-AMB-random-ties":
+        L = Learner(SPEC, make_condition("H-GR-AMB", {"babbling_tie_rule": "random"}))
+    else:
+        L = Learner(SPEC, make_condition(condition))
     for mod, w in zip(L.modules, weights):
         mod.interest.interest = w
     n = 30000
@@ -157,17 +164,21 @@ def test_model_babbling_probabilities(condition, weights, want):
 
 
 def test_greedy_first_tie_rule_and_epsilon_zero():
-    L = Learner(SPEC, make_condition("H-GR-AMB", {"tie_rule": "first", "epsilon": 0.0}))
+    L = Learner(SPEC, make_condition("H-GR-AMB", {"babbling_tie_rule": "first", "epsilon": 0.0}))
     for mod, w in zip(L.modules, [0.4, 0.2, 0.3, 0.0, 0.0, 0.4]):
         mod.interest.interest = w
     assert set(frequencies(L, np.random.default_rng(7), 200).nonzero()[0]) == {0}
 
 
-def test_flat_architecture_is_one_module_on_the_whole_outcome(episodes):
+def test_flat_architecture_is_one_module_on_hand_and_stick1_as_run(episodes):
     L = filled("F-RGB", episodes=episodes)
-    assert list(L.numbers) == [1] and L.modules[0].out_slice == slice(0, 25)
+    assert list(L.numbers) == [1] and L.modules[0].out_slice == slice(0, 15)
+    assert np.array_equal(L.modules[0].interest.low, SPEC.sensory_low[:15])
     plan = L.plan(np.random.default_rng(8))
-    assert plan.goal.shape == (25,) and plan.learners == (0,) and plan.tools == ()
+    assert plan.goal.shape == (15,) and plan.learners == (0,) and plan.tools == ()
+    whole = filled("F-RGB-all", episodes=episodes)
+    assert whole.modules[0].out_slice == slice(0, 25)
+    assert whole.plan(np.random.default_rng(8)).goal.shape == (25,)
     rmb = Learner(SPEC, make_condition("F-RmB"))
     plan = rmb.plan(np.random.default_rng(8))
     assert plan.goal is None and plan.learners == () and np.abs(plan.m).max() <= 1

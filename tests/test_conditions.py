@@ -6,8 +6,10 @@ import pytest
 from hacob_mj.agent.conditions import CONDITIONS, Condition, make_condition
 
 
-def test_the_six_conditions_of_the_paper():
-    assert list(CONDITIONS) == ["F-RmB", "F-RGB", "H-RMB", "H-P-AMB", "H-GR-AMB", "H-P-AMB-CTC"]
+def test_the_six_conditions_of_the_paper_and_the_texts_f_rgb():
+    assert list(CONDITIONS) == ["F-RmB", "F-RGB", "F-RGB-all", "H-RMB", "H-P-AMB", "H-GR-AMB", "H-P-AMB-CTC"]
+    assert CONDITIONS["F-RGB"].flat_outputs == "spec" and CONDITIONS["F-RGB-all"].flat_outputs == "all"
+    assert dataclasses.replace(CONDITIONS["F-RGB-all"], name="F-RGB", flat_outputs="spec") == CONDITIONS["F-RGB"]
     table = {name: (c.architecture, c.motor_babbling, c.model_babbling, c.tool_choice)
              for name, c in CONDITIONS.items()}
     assert table["F-RmB"][:2] == ("flat", True)
@@ -22,12 +24,20 @@ def test_design_constants_are_the_defaults():
     for c in CONDITIONS.values():
         assert (c.noise_ratio, c.k, c.competence_window, c.interest_rate, c.epsilon,
                 c.ctc_uniform_probability, c.ctc_epsilon, c.bootstrap, c.competence_floor,
-                c.tie_rule) == (0.01, 20, 200, 200, 0.1, 0.1, 0.1, 100, 0.1, "random")
+                c.nn_buffer) == (0.01, 20, 200, 200, 0.1, 0.1, 0.1, 100, 0.1, 200)
+
+
+def test_the_2016_semantics_are_the_defaults():
+    # DESIGN.md section 5: ties as the 2016 code broke them, the tiled tool query, the motor
+    # vector stored as sent; F-RGB's goal space as run (the world spec's flat_spaces)
+    for c in CONDITIONS.values():
+        assert (c.nn_tie_rule, c.babbling_tie_rule, c.tool_tie_rule, c.tool_query,
+                c.motor_storage) == ("buffered", "first", "first", "tiled", "sent")
 
 
 def test_overrides_replace_fields_and_keep_types():
-    c = make_condition("H-P-AMB", {"tie_rule": "first", "epsilon": 0, "k": 10, "bootstrap": 0})
-    assert (c.tie_rule, c.epsilon, c.k, c.bootstrap, c.name) == ("first", 0.0, 10, 0, "H-P-AMB")
+    c = make_condition("H-P-AMB", {"nn_tie_rule": "first", "epsilon": 0, "k": 10, "bootstrap": 0})
+    assert (c.nn_tie_rule, c.epsilon, c.k, c.bootstrap, c.name) == ("first", 0.0, 10, 0, "H-P-AMB")
     assert isinstance(c.epsilon, float)
     assert make_condition("F-RGB") == CONDITIONS["F-RGB"]
     assert make_condition("F-RGB", {}) == CONDITIONS["F-RGB"]
@@ -48,7 +58,13 @@ def test_unknown_condition_lists_the_known_ones():
     ({"epsilon": "0.1"}, "'epsilon' must be a number"),
     ({"epsilon": 1.5}, "'epsilon' is a probability"),
     ({"ctc_uniform_probability": -0.1}, "'ctc_uniform_probability' is a probability"),
-    ({"tie_rule": "last"}, "'tie_rule' must be one of random, first"),
+    ({"nn_tie_rule": "last"}, "'nn_tie_rule' must be one of buffered, random, first"),
+    ({"tie_rule": "first"}, "split by place: use nn_tie_rule"),
+    ({"babbling_tie_rule": "buffered"}, "'babbling_tie_rule' must be one of first, random"),
+    ({"tool_query": "swapped"}, "'tool_query' must be one of tiled, direct"),
+    ({"motor_storage": "raw"}, "'motor_storage' must be one of sent, clipped"),
+    ({"flat_outputs": 25}, "'flat_outputs' must be a string"),
+    ({"nn_buffer": 0}, "'nn_buffer' must be at least 1"),
     ({"model_babbling": "softmax"}, "'model_babbling'"),
     ({"architecture": "deep"}, "'architecture'"),
     ({"tool_choice": "best"}, "'tool_choice'"),

@@ -8,8 +8,8 @@ from hacob_mj.agent.sensorimotor import SensorimotorModel
 LOW, HIGH = -np.ones(4), np.ones(4)
 
 
-def model(noise=None, tie_rule="random", out_dim=2):
-    return SensorimotorModel(LOW, HIGH, out_dim, noise, tie_rule)
+def model(noise=None, tie_rule="random", out_dim=2, clip=False):
+    return SensorimotorModel(LOW, HIGH, out_dim, noise, tie_rule, clip=clip)
 
 
 def test_empty_model_answers_uniformly_in_bounds():
@@ -86,7 +86,7 @@ def test_nearest_matches_brute_force():
         assert any((X[np.flatnonzero(d == d.min())] == sm.inverse(g, rng)).all(1))
 
 
-def test_exploration_noise_and_clipping():
+def test_exploration_noise_sent_as_is_or_clipped():
     sigma = 0.01 * (HIGH - LOW)
     sm = model(noise=sigma)
     sm.add([0.0, 0.5, -0.5, 0.999], [0.0, 0.0])
@@ -94,6 +94,11 @@ def test_exploration_noise_and_clipping():
     xs = np.array([sm.inverse([0.0, 0.0], rng) for _ in range(4000)])
     assert np.std(xs[:, 0]) == pytest.approx(0.02, rel=0.05)
     assert np.mean(xs[:, 1]) == pytest.approx(0.5, abs=0.002)
+    # the 2016 model: the noisy vector as it is, past the bound about half the time
+    assert np.std(xs[:, 3]) == pytest.approx(0.02, rel=0.05) and 0.45 < (xs[:, 3] > 1.0).mean() < 0.55
+    clipped = model(noise=sigma, clip=True)
+    clipped.add([0.0, 0.5, -0.5, 0.999], [0.0, 0.0])
+    xs = np.array([clipped.inverse([0.0, 0.0], rng) for _ in range(4000)])
     assert xs.max() <= 1.0 and (xs[:, 3] == 1.0).mean() > 0.4   # clipped at the bound
     exact = model()
     exact.add([0.0, 0.5, -0.5, 0.999], [0.0, 0.0])

@@ -59,10 +59,10 @@ def test_same_inputs_same_bytes_other_seed_differs(tmp_path):
 
 def test_overrides_and_condition_objects():
     base = make_condition("H-GR-AMB")
-    t1 = hacob_mj.run_trial(KIN, base, 50, 0, overrides={"bootstrap": 20, "tie_rule": "first"}).log
-    t2 = hacob_mj.run_trial(KIN, "H-GR-AMB", 50, 0, overrides={"bootstrap": 20, "tie_rule": "first"}).log
+    t1 = hacob_mj.run_trial(KIN, base, 50, 0, overrides={"bootstrap": 20, "nn_tie_rule": "first"}).log
+    t2 = hacob_mj.run_trial(KIN, "H-GR-AMB", 50, 0, overrides={"bootstrap": 20, "nn_tie_rule": "first"}).log
     assert t1.n == 70 and np.array_equal(t1.m, t2.m) and t1.meta == t2.meta
-    assert t1.meta["config"]["tie_rule"] == "first" and t1.meta["bootstrap"] == 20
+    assert t1.meta["config"]["nn_tie_rule"] == "first" and t1.meta["bootstrap"] == 20
 
 
 def test_bad_arguments():
@@ -93,7 +93,8 @@ def test_every_condition_on_both_worlds(env, iterations, condition):
     log = hacob_mj.run_trial(env, condition, iterations, 2).log
     flat = condition.startswith("F-")
     assert log.n == 100 + iterations and log.interests.shape[1] == (1 if flat else 6)
-    assert np.isfinite(log.s).all() and np.abs(log.m).max() <= 1
+    # the motor vector is logged as sent (it may leave [-1, 1]; the world clips it)
+    assert np.isfinite(log.s).all() and np.isfinite(log.m).all()
     assert set(log.babbling_module[100:]) <= ({1} if flat else set(range(1, 7)))
     assert (len(log.tool_iteration) > 0) == (not flat)
     if condition != "F-RmB":
@@ -103,10 +104,10 @@ def test_every_condition_on_both_worlds(env, iterations, condition):
 def test_cli_trial(tmp_path, capsys):
     out = tmp_path / "runs" / "trial-7.npz"
     rc = cli(["trial", "--env", KIN, "--condition", "H-P-AMB", "--iterations", "30", "--seed", "7",
-              "--out", str(out), "--set", "tie_rule=first", "--set", "epsilon=0.2", "--no-progress"])
+              "--out", str(out), "--set", "nn_tie_rule=first", "--set", "epsilon=0.2", "--no-progress"])
     assert rc == 0 and L.is_complete(out)
     meta = L.load(out).meta
-    assert meta["config"]["tie_rule"] == "first" and meta["config"]["epsilon"] == 0.2
+    assert meta["config"]["nn_tie_rule"] == "first" and meta["config"]["epsilon"] == 0.2
     assert L.timing_path(out).exists()
     rc = cli(["trial", "--env", KIN, "--condition", "H-P-AMB", "--iterations", "3",
               "--out", str(tmp_path / "x.npz"), "--set", "k=zero", "--no-progress"])

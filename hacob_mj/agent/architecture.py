@@ -45,8 +45,8 @@ class Learner:
                     raise ValueError(f"module {mod.number} ({mod.name}): unknown space {space!r}; "
                                      f"world {spec.name!r} has {', '.join(spec.spaces)}")
         if condition.architecture == "flat":
-            sl = slice(0, spec.sensory_dim)
-            self.modules = [build_module(spec, FLAT, sl, spec.sensory_low, spec.sensory_high, condition)]
+            where, low, high = spec.flat_outputs(whole=condition.flat_outputs == "all")
+            self.modules = [build_module(spec, FLAT, where, low, high, condition)]
         else:
             self.modules = [build_module(spec, mod, spec.spaces[mod.output].slice,
                                          *spec.space_bounds(mod.output), condition)
@@ -124,19 +124,32 @@ class Learner:
         weights = self.interests()
         if c.model_babbling == "proportional":
             return choice.proportional(weights, c.epsilon, rng)
-        return choice.greedy(weights, c.epsilon, c.tie_rule, rng)
+        return choice.greedy(weights, c.epsilon, c.babbling_tie_rule, rng)
 
     def choose_child(self, mod: LearningModule, goal: np.ndarray, rng: np.random.Generator) -> int:
         """Which of the children reaches ``goal`` (an input of ``mod``): DESIGN.md 5."""
         kids = mod.children
         c = self.condition
         if c.tool_choice == "competence":
-            d = [self.modules[j].sm.nearest_sqdist(goal) for j in kids]
-            return kids[choice.closest(d, c.tie_rule, rng)]
+            query = self.tool_query(mod, goal)
+            d = [self.modules[j].sm.nearest_sqdist(query) for j in kids]
+            return kids[choice.closest(d, c.tool_tie_rule, rng)]
         if rng.random() < c.ctc_uniform_probability:
             return kids[int(rng.integers(len(kids)))]
         weights = np.array([self.modules[j].interest.interest for j in kids])
         return kids[choice.proportional(weights, c.ctc_epsilon, rng)]
+
+    def tool_query(self, mod: LearningModule, goal: np.ndarray) -> np.ndarray:
+        """The point the competence tool choice looks up for ``goal`` (an input of ``mod``).
+
+        "tiled", as the 2016 supervisor did (``choose_space_child`` in the authors'
+        src/supervisor.py): it wrote the goal into the sensory part of a full (m, s) vector
+        through all the sensory indices, which the NumPy of early 2016 filled by repeating
+        the goal, and read the chooser's input indices back. In 2D that gives the object
+        goal's mirror image (goal_y, goal_x). "direct": the goal itself."""
+        if self.condition.tool_query == "direct":
+            return goal
+        return np.resize(goal, self.spec.sensory_dim)[mod.in_slice]
 
     def plan(self, rng: np.random.Generator, module: int | None = None) -> Plan:
         """Choose the babbling module (or use position ``module``) and its goal, and infer

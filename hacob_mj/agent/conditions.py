@@ -14,7 +14,11 @@ from dataclasses import dataclass
 ARCHITECTURES = ("flat", "hierarchical")
 MODEL_BABBLING = ("random", "proportional", "greedy")
 TOOL_CHOICES = ("competence", "curiosity")
-TIE_RULES = ("random", "first")
+NN_TIE_RULES = ("buffered", "random", "first")
+TIE_RULES = ("first", "random")
+TOOL_QUERIES = ("tiled", "direct")
+MOTOR_STORAGE = ("sent", "clipped")
+FLAT_OUTPUTS = ("spec", "all")
 
 
 @dataclass(frozen=True)
@@ -49,9 +53,31 @@ class Condition:
     bootstrap: int = 100
     # competence c = -max(distance, competence_floor) / diagonal
     competence_floor: float = 0.1
-    # exact ties (nearest neighbours, greedy argmax, tool comparison): "random" = uniform
-    # with the trial's generator (DESIGN.md), "first" = the first stored / listed
-    tie_rule: str = "random"
+    # flat only: the outcome values the flat module sees and aims at. "spec": the world's
+    # ``flat_spaces`` (2D: hand and stick 1, the first 15 values, as the authors ran F-RGB);
+    # "all": the whole sensory vector (the paper's text)
+    flat_outputs: str = "spec"
+    # exact ties of a nearest-neighbour inverse (DESIGN.md 5): "buffered" = as explauto's
+    # BufferedDataset answered (a KD-tree over all but the newest ``nn_buffer`` points,
+    # rebuilt when the buffer is merged, the buffer searched apart, the bulk winning equal
+    # distances); "random" = uniform with the trial's generator; "first" = earliest stored
+    nn_tie_rule: str = "buffered"
+    # the buffer of nn_tie_rule "buffered" (explauto's BufferedDataset default)
+    nn_buffer: int = 200
+    # greedy model babbling among equally interesting modules: "first" = the lowest-
+    # numbered (the 2016 code's dict order), "random" = uniform
+    babbling_tie_rule: str = "first"
+    # competence tool choice between equally near tools: "first" = the first listed in the
+    # world's tool_choice (2D: module 3, stick 1, as the 2016 argmax), "random" = uniform
+    tool_tie_rule: str = "first"
+    # the point the competence tool choice looks up: "tiled" = the goal written cyclically
+    # over the whole sensory vector and read back at the chooser's input indices (what the
+    # 2016 supervisor computed: (goal_y, goal_x) in 2D, DESIGN.md 5); "direct" = the goal
+    tool_query: str = "tiled"
+    # what the motor module stores: "sent" = the vector sent, noise included and not
+    # clipped (the world clips what it executes; the 2016 learner); "clipped" = clipped to
+    # the motor bounds before it is sent
+    motor_storage: str = "sent"
 
     def __post_init__(self):
         _validate(self)
@@ -98,13 +124,18 @@ def _validate(c: Condition) -> None:
     choice("architecture", ARCHITECTURES)
     choice("model_babbling", MODEL_BABBLING)
     choice("tool_choice", TOOL_CHOICES)
-    choice("tie_rule", TIE_RULES)
+    choice("nn_tie_rule", NN_TIE_RULES)
+    choice("babbling_tie_rule", TIE_RULES)
+    choice("tool_tie_rule", TIE_RULES)
+    choice("tool_query", TOOL_QUERIES)
+    choice("motor_storage", MOTOR_STORAGE)
+    choice("flat_outputs", FLAT_OUTPUTS)
     if c.motor_babbling and c.architecture != "flat":
         raise ValueError("condition field 'motor_babbling' = true needs architecture 'flat'")
     for key in ("epsilon", "ctc_uniform_probability", "ctc_epsilon"):
         if not 0.0 <= getattr(c, key) <= 1.0:
             raise ValueError(f"condition field {key!r} is a probability in [0, 1]; got {getattr(c, key)!r}")
-    for key in ("k", "competence_window", "interest_rate"):
+    for key in ("k", "competence_window", "interest_rate", "nn_buffer"):
         if getattr(c, key) < 1:
             raise ValueError(f"condition field {key!r} must be at least 1; got {getattr(c, key)!r}")
     if c.bootstrap < 0:
@@ -122,6 +153,10 @@ def with_overrides(base: Condition, overrides: dict | None) -> Condition:
     if not isinstance(overrides, dict):
         raise ValueError(f"condition overrides must be a table (dict); got {type(overrides).__name__}")
     for key in overrides:
+        if key == "tie_rule":
+            raise ValueError("condition field 'tie_rule' was split by place: use nn_tie_rule "
+                             f"({', '.join(NN_TIE_RULES)}), babbling_tie_rule or tool_tie_rule "
+                             f"({', '.join(TIE_RULES)})")
         if key not in _FIELDS:
             raise ValueError(f"unknown condition field {key!r}; fields: "
                              f"{', '.join(k for k in _FIELDS if k != 'name')}")
@@ -134,6 +169,7 @@ CONDITIONS: dict[str, Condition] = {
     c.name: c for c in (
         Condition("F-RmB", architecture="flat", motor_babbling=True, model_babbling="random"),
         Condition("F-RGB", architecture="flat", model_babbling="random"),
+        Condition("F-RGB-all", architecture="flat", model_babbling="random", flat_outputs="all"),
         Condition("H-RMB", model_babbling="random"),
         Condition("H-P-AMB", model_babbling="proportional"),
         Condition("H-GR-AMB", model_babbling="greedy"),

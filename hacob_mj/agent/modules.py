@@ -18,7 +18,8 @@ MOTOR = "motor"
 class LearningModule:
     spec: Module
     in_slice: slice | None            # None: the input is the motor vector m
-    out_slice: slice
+    out_slice: slice | np.ndarray     # where the output is in s (indices: a flat module
+                                      # seeing non-contiguous spaces)
     sm: SensorimotorModel
     interest: InterestModel
     children: tuple[int, ...] = ()    # positions of the modules that produce our input
@@ -39,13 +40,15 @@ class LearningModule:
         return x, s[self.out_slice]
 
 
-def build_module(spec: WorldSpec, mod: Module, out_slice: slice, out_low, out_high,
+def build_module(spec: WorldSpec, mod: Module, out_slice, out_low, out_high,
                  condition: Condition) -> LearningModule:
     in_low, in_high = spec.space_bounds(mod.input)
     in_slice = None if mod.input == MOTOR else spec.spaces[mod.input].slice
     # only the bottom (motor) module explores: sigma = noise_ratio * range
     sigma = condition.noise_ratio * (np.asarray(in_high) - np.asarray(in_low)) if in_slice is None else None
-    sm = SensorimotorModel(in_low, in_high, out_slice.stop - out_slice.start, sigma, condition.tie_rule)
+    out_dim = len(np.asarray(out_low))
+    sm = SensorimotorModel(in_low, in_high, out_dim, sigma, condition.nn_tie_rule,
+                           buffer=condition.nn_buffer, clip=condition.motor_storage == "clipped")
     interest = InterestModel(out_low, out_high, condition.k, condition.competence_window,
                              condition.interest_rate, condition.competence_floor)
     return LearningModule(mod, in_slice, out_slice, sm, interest)

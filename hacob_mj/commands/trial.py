@@ -28,7 +28,7 @@ def add_parser(sub) -> None:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", required=True, help="the .npz to write (a .timing.json goes beside it)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
-                   help="override a condition field, e.g. --set tie_rule=first (repeatable)")
+                   help="override a condition field, e.g. --set nn_tie_rule=random (repeatable)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=main)
 

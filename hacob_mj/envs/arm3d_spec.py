@@ -167,4 +167,5 @@ def arm3d_spec(name: str = "arm3d_tools") -> WorldSpec:
         },
         exploration_bounds=TABLE,
         box_index=BOXES_SPACE.start,
+        flat_spaces=("hand", "stick1"),   # as the 2D world (the authors' F-RGB)
     )

@@ -87,4 +87,5 @@ def planar_spec(name: str) -> WorldSpec:
         exploration={"hand": (2, 5), "stick_1": (11, 14), "stick_2": (17, 20), "object": (21, 22)},
         exploration_bounds=(-2.0, 2.0, -2.0, 2.0),
         box_index=23,
+        flat_spaces=("hand", "stick1"),   # the as-run F-RGB: outcome values 0-14
     )

@@ -77,6 +77,9 @@ class WorldSpec:
     exploration_bounds: tuple[float, float, float, float]   # xmin, xmax, ymin, ymax
     exploration_cells: int = 100
     box_index: int | None = None          # index in s of the number of the box reached
+    # the spaces a flat learner sees and aims at, in order (empty: the whole sensory
+    # vector). The authors' F-RGB saw hand and stick 1 only (DESIGN.md section 5).
+    flat_spaces: tuple[str, ...] = ()
     extra: dict = field(default_factory=dict)
 
     @property
@@ -88,6 +91,17 @@ class WorldSpec:
             if mod.number == number:
                 return mod
         raise KeyError(f"world {self.name!r} has no module {number}")
+
+    def flat_outputs(self, whole: bool = False) -> tuple[slice | np.ndarray, np.ndarray, np.ndarray]:
+        """(where in s, low, high) of what a flat module sees: ``flat_spaces`` joined (a
+        slice when they are contiguous), or the whole sensory vector with ``whole``."""
+        if whole or not self.flat_spaces:
+            return slice(0, self.sensory_dim), self.sensory_low, self.sensory_high
+        idx = np.concatenate([np.arange(self.spaces[n].slice.start, self.spaces[n].slice.stop)
+                              for n in self.flat_spaces])
+        where = (slice(int(idx[0]), int(idx[-1]) + 1)
+                 if np.array_equal(idx, np.arange(idx[0], idx[-1] + 1)) else idx)
+        return where, self.sensory_low[idx].copy(), self.sensory_high[idx].copy()
 
     def space_bounds(self, name: str) -> tuple[np.ndarray, np.ndarray]:
         """(low, high) of the motor space (``"motor"``) or of a sensory space."""
