@@ -16,7 +16,7 @@ from hacob_mj import THREAD_VARS  # noqa: E402 (no numpy import there)
 for _var in THREAD_VARS:
     os.environ.setdefault(_var, "1")
 
-COMMANDS = ("list", "trial", "run", "analyze", "render", "bench")
+COMMANDS = ("list", "trial", "run", "analyze", "fidelity", "render", "bench")
 
 
 def build_parser() -> argparse.ArgumentParser:
