@@ -1,4 +1,5 @@
-"""Choose MuJoCo's off-screen OpenGL back end before any test imports mujoco.
+"""Choose MuJoCo's off-screen OpenGL back end before any test imports mujoco; shared
+fixtures.
 
 MuJoCo reads MUJOCO_GL once, at its first import, and many test modules import it; the
 render tests need an off-screen back end (EGL, else OSMesa), so it is chosen here, first.
@@ -10,3 +11,34 @@ try:
     ensure_backend()
 except RenderBackendError:
     pass
+
+
+import numpy as np  # noqa: E402 (after the back end is chosen)
+import pytest  # noqa: E402
+
+
+@pytest.fixture(scope="session")
+def motor_sets():
+    """``motor_sets(world)``: a random m, one that grasps a stick and one that moves the
+    ball, found by a seeded search (on the kinematic twin for planar_tools, on the world
+    itself for arm3d_tools) once per session."""
+    from hacob_mj import envs
+    from hacob_mj.analysis.behaviour import OBJECT, STICK, behaviour
+
+    found = {}
+
+    def get(world: str) -> dict[str, np.ndarray]:
+        if world not in found:
+            planar = world == "planar_tools"
+            search = envs.load("planar_tools_kinematic" if planar else world)
+            rule, dim = search.spec.behaviour, search.motor_dim
+            rng = np.random.default_rng(11)
+            M = rng.uniform(-1, 1, (4000 if planar else 1500, dim))
+            stick = M[behaviour(search.execute_batch(M), rule) == STICK]
+            k = 40 if planar else 20
+            near = np.clip(np.repeat(stick, k, axis=0) + rng.normal(0, 0.1, (len(stick) * k, dim)), -1, 1)
+            moved = near[behaviour(search.execute_batch(near), rule) == OBJECT]
+            assert len(stick) and len(moved), f"the search found no stick or ball episode in {world}"
+            found[world] = {"random": M[0], "stick": stick[0], "object": moved[0]}
+        return found[world]
+    return get

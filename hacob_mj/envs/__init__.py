@@ -1,7 +1,10 @@
-"""The registry of worlds: ``envs.load(name)``.
+"""The registry of worlds: ``envs.load(name)``, and of their dm_control tasks:
+``envs.dm_env(name)``.
 
 A world registers a factory (which may import MuJoCo lazily) and a spec factory (plain
-data, no simulator) so that the measures can read a world's layout cheaply.
+data, no simulator) so that the measures can read a world's layout cheaply. A MuJoCo
+world may also register a dm_control task factory: the same model and rules stepped one
+control step at a time, for reinforcement learning.
 """
 from __future__ import annotations
 
@@ -79,4 +82,43 @@ def _arm3d_spec():
 register("arm3d_tools", _arm3d, _arm3d_spec,
          "the same experiment in 3D (yaw + 3 pitch joints + gripper on a table, 2 sticks, ball, 10 boxes)")
 
-__all__ = ["World", "WorldSpec", "load", "names", "spec", "register", "describe"]
+
+# ---------------------------------------------------------------- dm_control tasks
+_DM_ENVS: dict[str, tuple[Callable[..., object], str]] = {}
+
+
+def register_dm_env(name: str, factory: Callable[..., object], description: str = "") -> None:
+    """Register ``factory(**kwargs)`` -> ``dm_control.rl.control.Environment`` as the task
+    of world ``name``."""
+    _DM_ENVS[name] = (factory, description)
+
+
+def dm_env_names() -> list[str]:
+    return sorted(_DM_ENVS)
+
+
+def describe_dm_envs() -> dict[str, str]:
+    return {name: _DM_ENVS[name][1] for name in dm_env_names()}
+
+
+def dm_env(name: str, **kwargs):
+    """The dm_control ``Environment`` of world ``name``: 50 control steps of per-step
+    commands, same MJCF and rules as ``load(name)`` (an error lists the known tasks)."""
+    if name not in _DM_ENVS:
+        raise KeyError(f"no dm_control task for world {name!r}; worlds with one: {', '.join(dm_env_names())}")
+    return _DM_ENVS[name][0](**kwargs)
+
+
+def _task(module: str):
+    def build(**kwargs):
+        return importlib.import_module(f"{__name__}.{module}").make_environment(**kwargs)
+    return build
+
+
+register_dm_env("planar_tools", _task("planar_task"),
+                "4 commands per step (3 joint targets + gripper), 50 steps; observes joints, hand, sticks, ball")
+register_dm_env("arm3d_tools", _task("arm3d_task"),
+                "5 commands per step (yaw + 3 pitch targets + gripper), 50 steps; observes joints, hand, sticks, ball")
+
+__all__ = ["World", "WorldSpec", "load", "names", "spec", "register", "describe",
+           "dm_env", "dm_env_names", "describe_dm_envs", "register_dm_env"]

@@ -1,0 +1,214 @@
+"""A MuJoCo tool-use world as a dm_control task, stepped one control step at a time.
+
+The world's own MJCF, rule class and rule configuration (``mujoco_rules``), and the same
+control-step loop as its episode runner (``MujocoToolWorld._episode``): write the step's
+commands to the actuators, let the rules release on a gripper change, run the substeps
+in one ``mj_step`` (``legacy_step=False``), bring the positions up to date and let the
+rules grasp and catch. Fed the clipped DMP commands of motor parameters m step by step,
+the task's ``outcome`` at the last step equals ``world.execute(m)`` (tests check it).
+
+Every episode starts from rest and lasts 50 control steps; an action is one step's
+commands in [-1, 1] (clipped): the joint targets in units of pi, then the gripper (open
+when >= 0). The world has no extrinsic reward: ``get_reward`` is 0 and RL users put
+their own on the observations (``hacob_mj.gym`` does, on goals in an outcome space).
+
+Observations (world coordinates; angles in units of pi, velocities in units of pi / s):
+``joint_angles`` and ``joint_velocities`` of the arm, ``hand`` (the gripper site), the
+hand's orientation (planar: ``hand_angle``; 3-D: ``hand_axis``, see the subclasses),
+``gripper`` (the rules' state: +1 open, -1 closed, 0 before the first step), each stick's
+magnet, ``ball``, ``box`` and ``box_distance`` (as in the outcome), and ``outcome``: the
+world's outcome vector if the episode ended now (samples not yet reached hold the
+current values), clipped to the spec's bounds.
+"""
+from __future__ import annotations
+
+import collections
+from pathlib import Path
+from typing import Callable
+
+import mujoco
+import numpy as np
+from dm_control import mujoco as dm_mujoco
+from dm_control.rl import control
+from dm_env import specs
+
+from ..dmp import N_STEPS
+from .mujoco_rules import RuleConfig, ToolRules
+from .mujoco_world import actuator_map, substeps_of
+from .spec import WorldSpec
+
+BoxOutcome = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
+
+
+class ToolTask(control.Task):
+    """Reset to rest, apply one step's commands, run the rules around each physics step.
+
+    ``dims`` is 2 (planar) or 3; the outcome is laid out as DESIGN.md section 3 says for
+    both worlds: each per-step channel (hand position, gripper state, each magnet's
+    position) at the spec's sample steps, channel by channel, then the ball's final
+    position, the box and the distance (``box_outcome`` of the ball)."""
+
+    dims: int = 2
+    # every position observed lies within ``reach`` of ``origin``: the hand within the
+    # arm's length of the shoulder, a stick and the ball move only when held (a stick
+    # at the hand, the ball on a magnet) and rest within that range too
+    origin: tuple[float, ...] = (0.0, 0.0)
+    reach: float = 1.6
+    flat_observation: bool = False     # set by tool_environment, for observation_spec
+
+    def __init__(self, spec: WorldSpec, rules: RuleConfig, rules_class: type[ToolRules],
+                 commands: dict[str, int], sample_steps: tuple[int, ...], box_outcome: BoxOutcome):
+        self.spec = spec
+        self._config, self._rules_class = rules, rules_class
+        self._commands = dict(commands)
+        self.n_commands = int(max(commands.values())) + 1
+        self.sample_steps = tuple(int(t) for t in sample_steps)
+        self._box_outcome = box_outcome
+        self._rules: ToolRules | None = None
+
+    # ------------------------------------------------------------------ binding
+    def rules(self, physics) -> ToolRules:
+        """The rule state bound to this physics' MjModel / MjData (built on first use)."""
+        model, data = physics.model.ptr, physics.data.ptr
+        if self._rules is None or self._rules.data is not data or self._rules.model is not model:
+            self._rules = self._rules_class(model, data, self._config)
+            self._bind(model)
+        return self._rules
+
+    def _bind(self, model) -> None:
+        """Index arrays of this model: actuator -> command, and the arm's joints (those
+        the non-gripper actuators drive, in command order)."""
+        self._command_of_actuator = actuator_map(model, self._commands)
+        gripper = self._command_of_actuator[self._rules.gripper_act]
+        arm = sorted((int(k), int(model.actuator_trnid[a, 0]))
+                     for a, k in enumerate(self._command_of_actuator) if k != gripper)
+        joints = [j for _, j in arm]
+        self.joint_names = tuple(mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) for j in joints)
+        self._qpos = np.array([model.jnt_qposadr[j] for j in joints])
+        self._qvel = np.array([model.jnt_dofadr[j] for j in joints])
+        n_channels = self.dims * (1 + len(self._rules.magnet_site)) + 1
+        self._samples = np.zeros((len(self.sample_steps), n_channels))
+
+    # ------------------------------------------------------------------ dm_control API
+    def action_spec(self, physics):
+        self.rules(physics)
+        return specs.BoundedArray(shape=(self.n_commands,), dtype=np.float64, minimum=-1.0, maximum=1.0,
+                                  name=",".join(self.joint_names + ("gripper",)))
+
+    def initialize_episode(self, physics):
+        """Rest state of everything (physics.reset_context has already reset MjData)."""
+        self.rules(physics).reset()
+        self._t = 0
+
+    def before_step(self, action, physics):
+        action = np.asarray(action, dtype=float)
+        if action.shape != (self.n_commands,):
+            raise ValueError(f"action must have shape ({self.n_commands},) "
+                             f"({', '.join(self.joint_names)}, gripper); got {action.shape}")
+        if not np.all(np.isfinite(action)):
+            raise ValueError(f"action must be finite; got {action}")
+        rules = self.rules(physics)
+        physics.data.ptr.ctrl[:] = np.clip(action, -1.0, 1.0)[self._command_of_actuator]
+        rules.before_physics()
+
+    def after_step(self, physics):
+        mujoco.mj_kinematics(physics.model.ptr, physics.data.ptr)
+        rules = self.rules(physics)
+        rules.after_physics()
+        channels = self._channels(physics.data.ptr)
+        for k, t in enumerate(self.sample_steps):
+            if t == self._t:
+                self._samples[k] = channels
+        self._t += 1
+
+    def get_observation(self, physics):
+        rules = self.rules(physics)
+        data = physics.data.ptr
+        d = self.dims
+        ball = data.xpos[rules.ball_body][:d].copy()
+        box, dist = self._box_outcome(ball[None])
+        obs = collections.OrderedDict()
+        obs["joint_angles"] = data.qpos[self._qpos] / np.pi
+        obs["joint_velocities"] = data.qvel[self._qvel] / np.pi
+        obs["hand"] = data.site_xpos[rules.gripper_site][:d].copy()
+        obs.update(self.hand_orientation(data.site_xmat[rules.gripper_site].reshape(3, 3)[:, 0]))
+        obs["gripper"] = np.array([rules.gripper_state])
+        for i, site in enumerate(rules.magnet_site):
+            obs[f"stick{i + 1}_magnet"] = data.site_xpos[site][:d].copy()
+        obs["ball"] = ball
+        obs["box"] = box
+        obs["box_distance"] = dist
+        obs["outcome"] = self._outcome(self._channels(data), ball, box, dist)
+        return obs
+
+    def observation_spec(self, physics):
+        """Bounded specs (the dm_env test mixin checks every observation against them).
+
+        Angles lie within the commands' range [-1, 1] (the servos track to ~1e-5), with
+        half a unit of margin; speeds within 2 / timestep units of pi / s, the fastest a
+        servo that is deadbeat per physics step moves (the whole command range in one
+        step); positions within ``reach`` of ``origin`` with a quarter of margin (welds
+        lag by ~1e-4); the outcome within the spec's bounds."""
+        rules = self.rules(physics)
+        d, n_joints = self.dims, len(self.joint_names)
+        speed = 2.0 / physics.model.opt.timestep
+        where = (np.asarray(self.origin) - 1.25 * self.reach, np.asarray(self.origin) + 1.25 * self.reach)
+        boxes = self.spec.spaces["boxes"]
+        bounds = collections.OrderedDict()
+        bounds["joint_angles"] = (np.full(n_joints, -1.5), np.full(n_joints, 1.5))
+        bounds["joint_velocities"] = (np.full(n_joints, -speed), np.full(n_joints, speed))
+        bounds["hand"] = where
+        for name, size in self.hand_orientation(np.zeros(3)).items():
+            bounds[name] = (-np.ones(size.shape), np.ones(size.shape))
+        bounds["gripper"] = (-np.ones(1), np.ones(1))
+        for i in range(len(rules.magnet_site)):
+            bounds[f"stick{i + 1}_magnet"] = where
+        bounds["ball"] = where
+        bounds["box"] = (boxes.low[:1], boxes.high[:1])
+        bounds["box_distance"] = (boxes.low[1:], boxes.high[1:])
+        bounds["outcome"] = (self.spec.sensory_low, self.spec.sensory_high)
+        if self.flat_observation:
+            low = np.concatenate([lo for lo, _ in bounds.values()])
+            high = np.concatenate([hi for _, hi in bounds.values()])
+            bounds = collections.OrderedDict([(control.FLAT_OBSERVATION_KEY, (low, high))])
+        return collections.OrderedDict(
+            (name, specs.BoundedArray(shape=lo.shape, dtype=np.float64, minimum=lo, maximum=hi, name=name))
+            for name, (lo, hi) in bounds.items())
+
+    def get_reward(self, physics):
+        return 0.0
+
+    # ------------------------------------------------------------------ the outcome
+    def hand_orientation(self, axis: np.ndarray) -> dict[str, np.ndarray]:  # pragma: no cover
+        """Observation entries for the hand's orientation, from the gripper site's x axis
+        (the direction a held stick points)."""
+        raise NotImplementedError
+
+    def _channels(self, data) -> np.ndarray:
+        """This step's per-step outcome channels: hand position, gripper state, magnets."""
+        rules, d = self._rules, self.dims
+        parts = [data.site_xpos[rules.gripper_site][:d], [rules.gripper_state]]
+        parts += [data.site_xpos[s][:d] for s in rules.magnet_site]
+        return np.concatenate(parts)
+
+    def _outcome(self, now: np.ndarray, ball, box, dist) -> np.ndarray:
+        samples = self._samples.copy()
+        samples[[t >= self._t for t in self.sample_steps]] = now
+        raw = np.concatenate([samples.T.ravel(), ball, box, dist])
+        return np.clip(raw, self.spec.sensory_low, self.spec.sensory_high)
+
+
+def tool_environment(task: ToolTask, xml_path: str | Path, flat_observation: bool = False) -> control.Environment:
+    """A ``dm_control.rl.control.Environment`` of ``task`` on the MJCF at ``xml_path``:
+    50 control steps of ``hacob_substeps`` physics steps each, then the episode ends (and
+    the next step resets it to rest)."""
+    physics = dm_mujoco.Physics.from_xml_path(str(xml_path))
+    task.flat_observation = flat_observation
+    n_sub = substeps_of(physics.model.ptr)
+    control_dt = physics.timestep() * n_sub
+    # the environment ends an episode once step_count >= time_limit / control_dt; half a
+    # step of margin keeps that exactly 50 whatever the rounding of the product
+    time_limit = (N_STEPS - 0.5) * control_dt
+    # legacy_step=False: one plain mj_step per control step, as the episode runner does
+    return control.Environment(physics, task, time_limit=time_limit, n_sub_steps=n_sub,
+                               flat_observation=flat_observation, legacy_step=False)
