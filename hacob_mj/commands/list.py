@@ -1,11 +1,12 @@
-"""``hacob-mj list``: the worlds, the learner's conditions and the suites one can run."""
+"""``hacob-mj list``: the worlds (with their dm_control tasks and Gymnasium environments),
+the learner's conditions and the suites one can run."""
 from __future__ import annotations
 
 import textwrap
 
 
 def add_parser(sub) -> None:
-    p = sub.add_parser("list", help="show worlds, conditions and suites")
+    p = sub.add_parser("list", help="show worlds, RL environments, conditions and suites")
     p.set_defaults(func=main)
 
 
@@ -35,6 +36,15 @@ def _conditions() -> tuple[list[tuple[str, str]], str]:
     return rows, params
 
 
+def _gym_environments() -> list[tuple[str, str]]:
+    """(id, what it is), or one line saying how to install the optional extra."""
+    try:
+        from ..gym import ENVIRONMENTS
+    except ImportError:
+        return [("(not installed)", "pip install 'hacob-mj[gym]'")]
+    return [(name, text) for name, (_, _, text) in ENVIRONMENTS.items()]
+
+
 def main(args) -> int:
     from .. import envs
     from ..registry import load_suite, suite_names
@@ -42,6 +52,12 @@ def main(args) -> int:
     print("worlds:")
     for name, text in envs.describe().items():
         print(f"  {name:24s} {text}")
+    print("dm_control tasks (hacob_mj.envs.dm_env(NAME)):")
+    for name, text in envs.describe_dm_envs().items():
+        print(f"  {name:24s} {text}")
+    print("Gymnasium environments (import hacob_mj.gym; gymnasium.make(ID)):")
+    for name, text in _gym_environments():
+        print(f"  {name:28s} {text}")
     print("conditions:")
     rows, params = _conditions()
     for name, text in rows:
