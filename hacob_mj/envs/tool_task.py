@@ -48,12 +48,13 @@ class ToolTask(control.Task):
     position) at the spec's sample steps, channel by channel, then the ball's final
     position, the box and the distance (``box_outcome`` of the ball)."""
 
-    dims: int = 2
-    # every position observed lies within ``reach`` of ``origin``: the hand within the
-    # arm's length of the shoulder, a stick and the ball move only when held (a stick
-    # at the hand, the ball on a magnet) and rest within that range too
-    origin: tuple[float, ...] = (0.0, 0.0)
-    reach: float = 1.6
+    # set by each world's subclass: 2 or 3, and a ball that holds every position observed
+    # (``reach`` around ``origin``): the hand is within the arm's length of the shoulder;
+    # a stick and the ball move only when held (a stick at the hand, the ball on a
+    # magnet) and rest within that range too
+    dims: int
+    origin: tuple[float, ...]
+    reach: float
     flat_observation: bool = False     # set by tool_environment, for observation_spec
 
     def __init__(self, spec: WorldSpec, rules: RuleConfig, rules_class: type[ToolRules],
