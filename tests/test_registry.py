@@ -127,7 +127,7 @@ def test_unknown_suite_name_and_missing_path(tmp_path):
 
 
 def test_conditions_named_by_the_learner():
-    assert list(CONDITIONS) == SIX
+    assert list(CONDITIONS)[:7] == SIX[:2] + ["F-RGB-all"] + SIX[2:]
 
 
 def test_list_command_shows_worlds_conditions_suites(capsys):

@@ -96,7 +96,9 @@ def test_every_condition_on_both_worlds(env, iterations, condition):
     # the motor vector is logged as sent (it may leave [-1, 1]; the world clips it)
     assert np.isfinite(log.s).all() and np.isfinite(log.m).all()
     assert set(log.babbling_module[100:]) <= ({1} if flat else set(range(1, 7)))
-    assert (len(log.tool_iteration) > 0) == (not flat)
+    # a tool is chosen exactly when module 4 babbles (greedy babbling may never pick it in
+    # 60 iterations: interests tie at 0 and go to module 1 first)
+    assert np.array_equal(log.tool_iteration, [] if flat else np.flatnonzero(log.babbling_module == 4))
     if condition != "F-RmB":
         assert log.interests[-1].max() > 0
 
