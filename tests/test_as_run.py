@@ -105,7 +105,7 @@ def test_competence_tool_choice_looks_up_the_tiled_goal(query, chosen):
     m3.sm.add(np.zeros(6), [0.2, 0.8])
     m6.sm.add(np.zeros(6), [0.8, 0.2])
     goal = np.array([0.2, 0.8])
-    assert np.array_equal(L.tool_query(m4, goal), [0.8, 0.2] if query == "tiled" else goal)
+    assert np.array_equal(L.tool_choice.query(L, m4, goal), [0.8, 0.2] if query == "tiled" else goal)
     rng = np.random.default_rng(0)
     assert {int(L.numbers[L.choose_child(m4, goal, rng)]) for _ in range(10)} == {chosen}
 
@@ -118,7 +118,7 @@ def test_tiled_query_is_numpy_cyclic_fill_in_other_worlds():
     goal = np.arange(1.0, 1.0 + spec.spaces["object"].dim)
     sl = spec.spaces["object"].slice
     want = [goal[i % len(goal)] for i in range(sl.start, sl.stop)]
-    assert np.array_equal(L.tool_query(m4, goal), want)
+    assert np.array_equal(L.tool_choice.query(L, m4, goal), want)
 
 
 def test_the_chosen_tool_gets_the_goal_itself():

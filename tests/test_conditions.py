@@ -1,13 +1,16 @@
-"""The six conditions, DESIGN's constants as defaults, and override validation."""
+"""The six conditions, DESIGN's constants as defaults, what a trial records, and override
+validation."""
 import dataclasses
 
 import pytest
 
 from hacob_mj.agent.conditions import CONDITIONS, Condition, make_condition
 
+PAPER = ["F-RmB", "F-RGB", "F-RGB-all", "H-RMB", "H-P-AMB", "H-GR-AMB", "H-P-AMB-CTC"]
+
 
 def test_the_six_conditions_of_the_paper_and_the_texts_f_rgb():
-    assert list(CONDITIONS) == ["F-RmB", "F-RGB", "F-RGB-all", "H-RMB", "H-P-AMB", "H-GR-AMB", "H-P-AMB-CTC"]
+    assert list(CONDITIONS) == PAPER
     assert CONDITIONS["F-RGB"].flat_outputs == "spec" and CONDITIONS["F-RGB-all"].flat_outputs == "all"
     assert dataclasses.replace(CONDITIONS["F-RGB-all"], name="F-RGB", flat_outputs="spec") == CONDITIONS["F-RGB"]
     table = {name: (c.architecture, c.motor_babbling, c.model_babbling, c.tool_choice)
@@ -18,6 +21,20 @@ def test_the_six_conditions_of_the_paper_and_the_texts_f_rgb():
     assert table["H-P-AMB"] == ("hierarchical", False, "proportional", "competence")
     assert table["H-GR-AMB"] == ("hierarchical", False, "greedy", "competence")
     assert table["H-P-AMB-CTC"] == ("hierarchical", False, "proportional", "curiosity")
+    assert {CONDITIONS[name].interest_measure for name in PAPER} == {"local"}
+
+
+def test_recorded_configuration_keeps_its_keys():
+    # a trial records as_dict(); a field added later is recorded only when it is set
+    # otherwise, so that the files of the conditions as they were keep their bytes
+    keys = ["name", "architecture", "motor_babbling", "model_babbling", "tool_choice", "noise_ratio",
+            "k", "competence_window", "interest_rate", "epsilon", "ctc_uniform_probability",
+            "ctc_epsilon", "bootstrap", "competence_floor", "flat_outputs", "nn_tie_rule", "nn_buffer",
+            "babbling_tie_rule", "tool_tie_rule", "tool_query", "motor_storage"]
+    for c in CONDITIONS.values():
+        recorded = c.as_dict()
+        assert list(recorded) == keys
+        assert recorded == {k: v for k, v in dataclasses.asdict(c).items() if k in recorded}
 
 
 def test_design_constants_are_the_defaults():
@@ -65,9 +82,10 @@ def test_unknown_condition_lists_the_known_ones():
     ({"motor_storage": "raw"}, "'motor_storage' must be one of sent, clipped"),
     ({"flat_outputs": 25}, "'flat_outputs' must be a string"),
     ({"nn_buffer": 0}, "'nn_buffer' must be at least 1"),
-    ({"model_babbling": "softmax"}, "'model_babbling'"),
+    ({"model_babbling": "softmax"}, "'model_babbling' must be one of random, proportional, greedy"),
+    ({"interest_measure": "lp"}, "'interest_measure' must be one of local"),
     ({"architecture": "deep"}, "'architecture'"),
-    ({"tool_choice": "best"}, "'tool_choice'"),
+    ({"tool_choice": "best"}, "'tool_choice' must be one of competence, curiosity"),
     ({"motor_babbling": 1}, "'motor_babbling' must be true or false"),
     ({"motor_babbling": True}, "needs architecture 'flat'"),
     ({"bootstrap": -1}, "'bootstrap' must be >= 0"),

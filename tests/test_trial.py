@@ -1,5 +1,4 @@
 """run_trial and ``hacob-mj trial``: the file, determinism, every condition on both worlds."""
-import dataclasses
 import json
 
 import numpy as np
@@ -25,7 +24,7 @@ def test_file_contents_and_no_wall_time_inside(tmp_path):
     meta = log.meta
     assert {k: meta[k] for k in ("env", "condition", "seed", "iterations", "bootstrap")} == \
         {"env": KIN, "condition": "H-P-AMB", "seed": 7, "iterations": 200, "bootstrap": 100}
-    assert meta["config"] == dataclasses.asdict(make_condition("H-P-AMB"))
+    assert meta["config"] == make_condition("H-P-AMB").as_dict()
     assert meta["version"] == hacob_mj.__version__ and meta["modules"] == [1, 2, 3, 4, 5, 6]
     assert not any("time" in key for key in meta)
     timing = json.loads(L.timing_path(path).read_text())

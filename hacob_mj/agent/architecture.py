@@ -2,8 +2,10 @@
 
 The hierarchy comes from ``world.spec.hierarchy``: module i's input space is produced by
 its children (the modules whose output it is), down to the motor module. A module with
-several children (``spec.tool_choice``) chooses among them: the more competent tool, or
-by curiosity. Nothing here depends on the 2D world: other spaces and dimensions reuse it.
+several children (``spec.tool_choice``) chooses among them. Which module babbles, which
+tool is chosen and how interest is measured are the condition's strategies
+(``hacob_mj.agent.strategies``). Nothing here depends on the 2D world: other spaces and
+dimensions reuse it.
 
 One iteration is ``plan`` (choose a module and a goal, infer down the chain to m),
 the world's episode, then ``learn`` (the chain and the babbling module's ancestors store
@@ -16,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..envs.spec import Module, WorldSpec
-from . import choice
+from . import strategies
 from .conditions import Condition
 from .modules import MOTOR, LearningModule, build_module
 
@@ -39,6 +41,8 @@ class Learner:
     def __init__(self, spec: WorldSpec, condition: Condition):
         self.spec = spec
         self.condition = condition
+        self.model_babbling = strategies.build("model_babbling", condition.model_babbling, condition)
+        self.tool_choice = strategies.build("tool_choice", condition.tool_choice, condition)
         for mod in spec.hierarchy:
             for space in (mod.input, mod.output):
                 if space != MOTOR and space not in spec.spaces:
@@ -115,41 +119,24 @@ class Learner:
         return Plan(self.random_motor(rng), -1, None, self._all)
 
     def choose_module(self, rng: np.random.Generator) -> int:
-        c = self.condition
+        """Position of the module that babbles: the condition's model babbling."""
         n = len(self.modules)
         if n == 1:
             return 0
-        if c.model_babbling == "random":
-            return int(rng.integers(n))
-        weights = self.interests()
-        if c.model_babbling == "proportional":
-            return choice.proportional(weights, c.epsilon, rng)
-        return choice.greedy(weights, c.epsilon, c.babbling_tie_rule, rng)
+        k = self.model_babbling(self, rng)
+        if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or not 0 <= k < n:
+            raise ValueError(f"model_babbling {self.condition.model_babbling!r} chose {k!r}; "
+                             f"a module position is an integer in 0..{n - 1}")
+        return int(k)
 
     def choose_child(self, mod: LearningModule, goal: np.ndarray, rng: np.random.Generator) -> int:
-        """Which of the children reaches ``goal`` (an input of ``mod``): DESIGN.md 5."""
-        kids = mod.children
-        c = self.condition
-        if c.tool_choice == "competence":
-            query = self.tool_query(mod, goal)
-            d = [self.modules[j].sm.nearest_sqdist(query) for j in kids]
-            return kids[choice.closest(d, c.tool_tie_rule, rng)]
-        if rng.random() < c.ctc_uniform_probability:
-            return kids[int(rng.integers(len(kids)))]
-        weights = np.array([self.modules[j].interest.interest for j in kids])
-        return kids[choice.proportional(weights, c.ctc_epsilon, rng)]
-
-    def tool_query(self, mod: LearningModule, goal: np.ndarray) -> np.ndarray:
-        """The point the competence tool choice looks up for ``goal`` (an input of ``mod``).
-
-        "tiled", as the 2016 supervisor did (``choose_space_child`` in the authors'
-        src/supervisor.py): it wrote the goal into the sensory part of a full (m, s) vector
-        through all the sensory indices, which the NumPy of early 2016 filled by repeating
-        the goal, and read the chooser's input indices back. In 2D that gives the object
-        goal's mirror image (goal_y, goal_x). "direct": the goal itself."""
-        if self.condition.tool_query == "direct":
-            return goal
-        return np.resize(goal, self.spec.sensory_dim)[mod.in_slice]
+        """Which of the children reaches ``goal`` (an input of ``mod``): the condition's
+        tool choice."""
+        j = self.tool_choice(self, mod, goal, rng)
+        if isinstance(j, bool) or not isinstance(j, (int, np.integer)) or j not in mod.children:
+            raise ValueError(f"tool_choice {self.condition.tool_choice!r} chose {j!r} for module "
+                             f"{mod.number}; its children are at positions {list(mod.children)}")
+        return int(j)
 
     def plan(self, rng: np.random.Generator, module: int | None = None) -> Plan:
         """Choose the babbling module (or use position ``module``) and its goal, and infer

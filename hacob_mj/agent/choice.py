@@ -1,4 +1,7 @@
-"""The random choices of the learner, each with its tie rule, on the trial's generator."""
+"""The random choices of the learner, each with its tie rule, on the trial's generator.
+
+Each function draws from ``rng`` in a fixed order (the epsilon test first, then the
+choice), so a rule built from them is a pure function of the generator's state."""
 from __future__ import annotations
 
 import numpy as np
@@ -11,12 +14,10 @@ def break_tie(candidates, rule: str, rng: np.random.Generator):
     return candidates[int(rng.integers(len(candidates)))]
 
 
-def proportional(weights, epsilon: float, rng: np.random.Generator) -> int:
-    """Index: uniform with probability epsilon (or while every weight is 0), otherwise
-    proportional to the (non-negative) weights."""
+def weighted(weights, rng: np.random.Generator) -> int:
+    """Index with probability proportional to the (non-negative) weights; uniform while
+    every weight is 0."""
     n = len(weights)
-    if rng.random() < epsilon:
-        return int(rng.integers(n))
     weights = [float(w) for w in weights]
     total = sum(weights)
     if not total > 0.0:
@@ -30,13 +31,25 @@ def proportional(weights, epsilon: float, rng: np.random.Generator) -> int:
     return max(i for i, w in enumerate(weights) if w > 0)   # r rounded up to the total
 
 
-def greedy(weights: np.ndarray, epsilon: float, rule: str, rng: np.random.Generator) -> int:
-    """Index: uniform with probability epsilon, otherwise the largest weight (ties by rule)."""
-    n = len(weights)
+def proportional(weights, epsilon: float, rng: np.random.Generator) -> int:
+    """Index: uniform with probability epsilon (or while every weight is 0), otherwise
+    proportional to the (non-negative) weights."""
     if rng.random() < epsilon:
-        return int(rng.integers(n))
-    best = np.flatnonzero(weights == np.max(weights))
-    return int(break_tie(best, rule, rng))
+        return int(rng.integers(len(weights)))
+    return weighted(weights, rng)
+
+
+def best(weights, rule: str, rng: np.random.Generator) -> int:
+    """Index of the largest weight, ties by rule."""
+    weights = np.asarray(weights, dtype=float)
+    return int(break_tie(np.flatnonzero(weights == np.max(weights)), rule, rng))
+
+
+def greedy(weights, epsilon: float, rule: str, rng: np.random.Generator) -> int:
+    """Index: uniform with probability epsilon, otherwise the largest weight (ties by rule)."""
+    if rng.random() < epsilon:
+        return int(rng.integers(len(weights)))
+    return best(weights, rule, rng)
 
 
 def closest(sqdists, rule: str, rng: np.random.Generator) -> int:

@@ -2,18 +2,21 @@
 
 Every choice and every constant of DESIGN.md section 5 is a field of ``Condition`` with
 DESIGN's value as its default, so that a suite can vary one of them (the reproduction
-study measures how sensitive the results are to each) without touching the learner.
-``make_condition(name, overrides)`` is the only way in from files: it validates what a
-TOML suite gives it and says exactly which key or value is wrong.
+study measures how sensitive the results are to each) without touching the learner. The
+three curiosity rules (model babbling, tool choice, interest measure) are names of
+registered strategies (``hacob_mj.agent.strategies``), so a rule added from outside the
+package is a value like the built-in ones. ``make_condition(name, overrides)`` is the only
+way in from files: it validates what a TOML suite gives it and says exactly which key or
+value is wrong.
 """
 from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
 
+from . import strategies
+
 ARCHITECTURES = ("flat", "hierarchical")
-MODEL_BABBLING = ("random", "proportional", "greedy")
-TOOL_CHOICES = ("competence", "curiosity")
 NN_TIE_RULES = ("buffered", "random", "first")
 TIE_RULES = ("first", "random")
 TOOL_QUERIES = ("tiled", "direct")
@@ -30,10 +33,12 @@ class Condition:
     architecture: str = "hierarchical"
     # flat only: True = random motor parameters every iteration (F-RmB), no goals
     motor_babbling: bool = False
-    # which module picks the goal: uniform, epsilon + proportional to interest, epsilon + greedy
+    # which module picks the goal, a registered strategy: "random" = uniform, "proportional"
+    # = epsilon + proportional to interest, "greedy" = epsilon + the most interesting
     model_babbling: str = "proportional"
-    # a module with several children (2D: module 4 between 3 and 6): "competence" = the one
-    # whose stored outputs come nearest to the goal; "curiosity" = by interest (CTC)
+    # a module with several children (2D: module 4 between 3 and 6), a registered strategy:
+    # "competence" = the one whose stored outputs come nearest to the goal; "curiosity" = by
+    # interest (CTC)
     tool_choice: str = "competence"
     # exploration noise of the motor module: sigma = noise_ratio * (high - low) per dimension
     noise_ratio: float = 0.01
@@ -78,16 +83,28 @@ class Condition:
     # clipped (the world clips what it executes; the 2016 learner); "clipped" = clipped to
     # the motor bounds before it is sent
     motor_storage: str = "sent"
+    # how a module's interest is measured, a registered strategy: "local" = DESIGN's (goal
+    # interest |c - mean c of the k nearest goals|, followed at rate 1 / interest_rate)
+    interest_measure: str = "local"
 
     def __post_init__(self):
         _validate(self)
 
     def as_dict(self) -> dict:
-        """Every field: what a trial records as its configuration (and resume compares)."""
-        return dataclasses.asdict(self)
+        """What a trial records as its configuration (and resume compares): every field,
+        except a field of ``RECORDED_WHEN_SET`` at its default."""
+        out = dataclasses.asdict(self)
+        for key in RECORDED_WHEN_SET:
+            if out[key] == _FIELDS[key].default:
+                del out[key]
+        return out
 
 
 _FIELDS = {f.name: f for f in dataclasses.fields(Condition)}
+#: fields added after trial files were first written, at the default that gives the
+#: earlier behaviour: recorded only when set otherwise, so that a trial's bytes do not
+#: change and an earlier run still resumes
+RECORDED_WHEN_SET = ("interest_measure",)
 
 
 def _check_type(key: str, value, kind):
@@ -122,8 +139,8 @@ def _validate(c: Condition) -> None:
                              f"got {getattr(c, key)!r}")
 
     choice("architecture", ARCHITECTURES)
-    choice("model_babbling", MODEL_BABBLING)
-    choice("tool_choice", TOOL_CHOICES)
+    for kind in strategies.KINDS:
+        choice(kind, strategies.names(kind))
     choice("nn_tie_rule", NN_TIE_RULES)
     choice("babbling_tie_rule", TIE_RULES)
     choice("tool_tie_rule", TIE_RULES)
@@ -179,7 +196,7 @@ CONDITIONS: dict[str, Condition] = {
 
 
 def make_condition(name: str, overrides: dict | None = None) -> Condition:
-    """The named condition of the paper, with ``overrides`` (e.g. from a TOML suite)."""
+    """The named condition (``CONDITIONS``), with ``overrides`` (e.g. from a TOML suite)."""
     if name not in CONDITIONS:
         raise KeyError(f"unknown condition {name!r}; known conditions: {', '.join(CONDITIONS)}")
     return with_overrides(CONDITIONS[name], overrides)

@@ -1,8 +1,9 @@
-"""The interest model of one module (DESIGN.md section 5): goals, competence, progress.
+"""The interest models of one module (DESIGN.md section 5): goals, competence, progress.
 
-Goals are drawn uniformly in the module's output bounds. The interest of a goal is how
-much its competence differs from what was expected there (the mean competence of the
-k nearest earlier goals); the module's interest follows it with rate 1 / interest_rate.
+Goals are drawn uniformly in the module's output bounds and scored by a competence.
+``InterestModel`` is DESIGN's measure, the one the paper ran: the interest of a goal is how
+much its competence differs from what was expected there (the mean competence of the k
+nearest earlier goals), and the module's interest follows it with rate 1 / interest_rate.
 """
 from __future__ import annotations
 
@@ -13,9 +14,10 @@ import numpy as np
 from .nn_index import ExactIndex
 
 
-class InterestModel:
-    def __init__(self, low, high, k: int = 20, window: int = 200, rate: int = 200,
-                 floor: float = 0.1):
+class GoalSpace:
+    """Goal sampling, competence and the scored goals' competences, shared by the measures."""
+
+    def __init__(self, low, high, floor: float = 0.1):
         self.low = np.asarray(low, dtype=float)
         self.high = np.asarray(high, dtype=float)
         self.dim = int(self.low.shape[0])
@@ -23,17 +25,16 @@ class InterestModel:
         self.diagonal = float(np.linalg.norm(self.span))
         if not self.diagonal > 0:
             raise ValueError("interest model: the goal space has zero extent")
-        self.k, self.window, self.rate, self.floor = int(k), int(window), int(rate), float(floor)
-        self.interest = 0.0
-        self._goals = ExactIndex(self.dim)
+        self.floor = float(floor)
         self._c = np.empty(1024)
+        self._n = 0
 
     def __len__(self) -> int:
-        return len(self._goals)
+        return self._n
 
     @property
     def competences(self) -> np.ndarray:
-        return self._c[: len(self)]
+        return self._c[: self._n]
 
     def sample(self, rng: np.random.Generator) -> np.ndarray:
         return self.low + self.span * rng.random(self.dim)
@@ -43,6 +44,25 @@ class InterestModel:
         diff = np.asarray(goal, float) - np.asarray(reached, float)
         d = math.sqrt(float(diff @ diff))
         return -max(d, self.floor) / self.diagonal
+
+    def _store(self, c: float) -> None:
+        n = self._n
+        if n == self._c.shape[0]:
+            self._c = np.concatenate([self._c, np.empty(n)])
+        self._c[n] = c
+        self._n = n + 1
+
+
+class InterestModel(GoalSpace):
+    """Local progress (DESIGN.md 5): the interest of a goal is |c - mean c of the k stored
+    goals nearest to it|; the module interest moves towards it at rate 1 / rate."""
+
+    def __init__(self, low, high, k: int = 20, window: int = 200, rate: int = 200,
+                 floor: float = 0.1):
+        super().__init__(low, high, floor)
+        self.k, self.window, self.rate = int(k), int(window), int(rate)
+        self.interest = 0.0
+        self._goals = ExactIndex(self.dim)
 
     def expected(self, goal) -> float:
         """Mean competence of the k stored goals nearest to ``goal``; with k or fewer
@@ -66,8 +86,5 @@ class InterestModel:
 
     def add(self, goal, c: float) -> None:
         """Store a scored goal (without touching the module interest)."""
-        n = len(self)
-        if n == self._c.shape[0]:
-            self._c = np.concatenate([self._c, np.empty(n)])
         self._goals.add(goal)
-        self._c[n] = c
+        self._store(c)

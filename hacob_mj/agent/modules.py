@@ -1,5 +1,5 @@
 """One learning module bound to a world: where its input and output live in (m, s), its
-sensorimotor model and its interest model."""
+sensorimotor model and its interest model (the condition's interest measure)."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -7,8 +7,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..envs.spec import Module, WorldSpec
+from . import strategies
 from .conditions import Condition
-from .interest import InterestModel
 from .sensorimotor import SensorimotorModel
 
 MOTOR = "motor"
@@ -21,7 +21,7 @@ class LearningModule:
     out_slice: slice | np.ndarray     # where the output is in s (indices: a flat module
                                       # seeing non-contiguous spaces)
     sm: SensorimotorModel
-    interest: InterestModel
+    interest: strategies.InterestMeasure
     children: tuple[int, ...] = ()    # positions of the modules that produce our input
     parents: tuple[int, ...] = ()     # positions of the modules whose input is our output
     ancestors: frozenset = field(default_factory=frozenset)
@@ -49,6 +49,6 @@ def build_module(spec: WorldSpec, mod: Module, out_slice, out_low, out_high,
     out_dim = len(np.asarray(out_low))
     sm = SensorimotorModel(in_low, in_high, out_dim, sigma, condition.nn_tie_rule,
                            buffer=condition.nn_buffer, clip=condition.motor_storage == "clipped")
-    interest = InterestModel(out_low, out_high, condition.k, condition.competence_window,
-                             condition.interest_rate, condition.competence_floor)
+    interest = strategies.build("interest_measure", condition.interest_measure, out_low, out_high,
+                                condition)
     return LearningModule(mod, in_slice, out_slice, sm, interest)

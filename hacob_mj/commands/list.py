@@ -1,5 +1,5 @@
 """``hacob-mj list``: the worlds (with their dm_control tasks and Gymnasium environments),
-the learner's conditions and the suites one can run."""
+the learner's conditions and curiosity rules, and the suites one can run."""
 from __future__ import annotations
 
 import textwrap
@@ -10,18 +10,22 @@ def add_parser(sub) -> None:
     p.set_defaults(func=main)
 
 
+def describe_condition(c) -> str:
+    """A few words per condition, from its strategies' summaries (extra ones say so)."""
+    from ..agent import strategies
+    if c.architecture == "flat":
+        if c.motor_babbling:
+            return "flat, random motor babbling"
+        return "flat, random goal babbling" + (" in the whole outcome" if c.flat_outputs == "all" else "")
+    return ", ".join(["hierarchical"] + [strategies.get(kind, getattr(c, kind)).summary
+                                         for kind in strategies.KINDS])
+
+
 def _conditions() -> tuple[list[tuple[str, str]], str]:
     """(name, what it is) per condition, and the overridable parameters with defaults."""
     import dataclasses
     from ..agent.conditions import CONDITIONS
-    rows = []
-    for name, c in CONDITIONS.items():
-        if c.architecture == "flat":
-            what = "flat, " + ("random motor babbling" if c.motor_babbling else "random goal babbling")
-        else:
-            what = (f"hierarchical, {c.model_babbling} model babbling, "
-                    f"tool choice by {c.tool_choice}")
-        rows.append((name, what))
+    rows = [(name, describe_condition(c)) for name, c in CONDITIONS.items()]
     conds = list(CONDITIONS.values())
     shared, varying = [], []
     for f in dataclasses.fields(conds[0]):
@@ -47,6 +51,7 @@ def _gym_environments() -> list[tuple[str, str]]:
 
 def main(args) -> int:
     from .. import envs
+    from ..agent import strategies
     from ..registry import load_suite, suite_names
 
     print("worlds:")
@@ -65,6 +70,9 @@ def main(args) -> int:
     if params:
         print("  overridable parameters (defaults, the same in every condition):")
         print(textwrap.fill(params, width=100, initial_indent="    ", subsequent_indent="    "))
+    print("curiosity rules (the condition fields; hacob_mj.agent.strategies.register adds one):")
+    for kind in strategies.KINDS:
+        print(f"  {kind:24s} {', '.join(strategies.names(kind))}")
     print("suites (hacob-mj run NAME, or a path to your own .toml):")
     for name in suite_names():
         try:

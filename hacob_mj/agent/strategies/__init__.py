@@ -1,0 +1,17 @@
+"""Curiosity rules as registered strategies: model babbling, tool choice, interest measure.
+
+A condition names one rule of each kind (``Condition.model_babbling``, ``.tool_choice``,
+``.interest_measure``). To add a rule, register a factory under a new name::
+
+    from hacob_mj.agent import strategies
+    strategies.register("model_babbling", "mine", lambda condition: my_rule, "my babbling")
+
+and name it in a condition (docs/extending.md, "Adding a curiosity rule"). Each kind's
+interface is a Protocol of ``registry``.
+"""
+from . import babbling, measures, tools  # noqa: F401  (the built-in rules register themselves)
+from .registry import (KINDS, InterestMeasure, ModelBabbling, Strategy, ToolChoice, build, get,
+                       names, register)
+
+__all__ = ["KINDS", "InterestMeasure", "ModelBabbling", "Strategy", "ToolChoice", "build", "get",
+           "names", "register"]

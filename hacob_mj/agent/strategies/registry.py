@@ -1,0 +1,117 @@
+"""The registry of curiosity rules: a name per rule and kind, and the interface of each kind.
+
+A condition names its rules by the fields of the same names (``Condition.model_babbling``,
+``.tool_choice``, ``.interest_measure``); the learner builds them through ``build``. A rule
+registered from outside the package (``register``) is a name like the built-in ones,
+checked by ``Condition`` and recorded in the trial's configuration.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Callable, Protocol
+
+import numpy as np
+
+if TYPE_CHECKING:                         # the interfaces name them; nothing is imported
+    from ..architecture import Learner
+    from ..conditions import Condition
+    from ..modules import LearningModule
+
+
+class ModelBabbling(Protocol):
+    """Which module picks the goal of an iteration. Built by ``factory(condition)``."""
+
+    def __call__(self, learner: "Learner", rng: np.random.Generator) -> int:
+        """A position in ``learner.modules``; random draws only from ``rng``."""
+
+
+class ToolChoice(Protocol):
+    """Which child of a module reaches the goal it asks of its input space (the tool).
+    Built by ``factory(condition)``."""
+
+    def __call__(self, learner: "Learner", chooser: "LearningModule", goal: np.ndarray,
+                 rng: np.random.Generator) -> int:
+        """One of ``chooser.children`` (positions in ``learner.modules``)."""
+
+
+class InterestMeasure(Protocol):
+    """A module's goals and interest. Built by ``factory(low, high, condition)``, the
+    bounds of the module's output space."""
+
+    interest: float                        # the module's interest now (read, not written)
+
+    def sample(self, rng: np.random.Generator) -> np.ndarray:
+        """A goal in the output space."""
+
+    def update(self, goal: np.ndarray, reached: np.ndarray):
+        """Score the goal of an iteration the module babbled (the return value is unused)."""
+
+    def __len__(self) -> int:
+        """Goals scored so far."""
+
+
+@dataclass(frozen=True)
+class Strategy:
+    kind: str
+    name: str
+    factory: Callable
+    summary: str                           # a few words for `hacob-mj list`
+
+
+#: the kinds, each the name of the Condition field that chooses it, and its interface
+KINDS: dict[str, type] = {"model_babbling": ModelBabbling, "tool_choice": ToolChoice,
+                          "interest_measure": InterestMeasure}
+_RULES: dict[str, dict[str, Strategy]] = {kind: {} for kind in KINDS}
+
+
+def _kind(kind: str) -> dict[str, Strategy]:
+    if kind not in _RULES:
+        raise ValueError(f"unknown kind of strategy {kind!r}; kinds: {', '.join(KINDS)}")
+    return _RULES[kind]
+
+
+def _origin(factory) -> tuple[str, str]:
+    return getattr(factory, "__module__", ""), getattr(factory, "__qualname__", repr(factory))
+
+
+def register(kind: str, name: str, factory: Callable, summary: str = "") -> Callable:
+    """Register ``factory`` as the rule ``name`` of ``kind`` and return it. Registering the
+    same factory again (a module or a notebook cell run twice) replaces it; another factory
+    under a taken name is an error, so no import can change a condition silently."""
+    rules = _kind(kind)
+    if not isinstance(name, str) or not name or name != name.strip():
+        raise ValueError(f"a {kind} name must be a non-empty string without outer spaces; got {name!r}")
+    if not callable(factory):
+        raise ValueError(f"{kind} {name!r}: the factory must be callable; got {type(factory).__name__}")
+    old = rules.get(name)
+    if old is not None and _origin(old.factory) != _origin(factory):
+        where = ".".join(_origin(old.factory))
+        raise ValueError(f"{kind} {name!r} is already registered (by {where}); choose another name")
+    rules[name] = Strategy(kind, name, factory, summary or name)
+    return factory
+
+
+def names(kind: str) -> tuple[str, ...]:
+    """The registered names of ``kind``, in registration order (the built-in ones first)."""
+    return tuple(_kind(kind))
+
+
+def get(kind: str, name: str) -> Strategy:
+    rules = _kind(kind)
+    if name not in rules:
+        raise ValueError(f"unknown {kind} {name!r}; registered: {', '.join(rules)} "
+                         f"(add one with hacob_mj.agent.strategies.register)")
+    return rules[name]
+
+
+def build(kind: str, name: str, *args):
+    """The rule ``name`` of ``kind`` built from ``args`` (see the kind's interface)."""
+    rule = get(kind, name).factory(*args)
+    if kind == "interest_measure":
+        missing = [a for a in ("interest", "sample", "update") if not hasattr(rule, a)]
+        if missing:
+            raise ValueError(f"interest_measure {name!r} built a {type(rule).__name__} without "
+                             f"{', '.join(missing)}")
+    elif not callable(rule):
+        raise ValueError(f"{kind} {name!r}: its factory returned a {type(rule).__name__}, not a callable rule")
+    return rule
