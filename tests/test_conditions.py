@@ -1,5 +1,5 @@
-"""The six conditions, DESIGN's constants as defaults, what a trial records, and override
-validation."""
+"""The six conditions, the 2016 code's unused options, DESIGN's constants as defaults,
+what a trial records, and override validation."""
 import dataclasses
 
 import pytest
@@ -10,7 +10,7 @@ PAPER = ["F-RmB", "F-RGB", "F-RGB-all", "H-RMB", "H-P-AMB", "H-GR-AMB", "H-P-AMB
 
 
 def test_the_six_conditions_of_the_paper_and_the_texts_f_rgb():
-    assert list(CONDITIONS) == PAPER
+    assert list(CONDITIONS) == PAPER + ["H-SM-AMB", "H-P-AMB-GTC", "H-P-AMB-global"]
     assert CONDITIONS["F-RGB"].flat_outputs == "spec" and CONDITIONS["F-RGB-all"].flat_outputs == "all"
     assert dataclasses.replace(CONDITIONS["F-RGB-all"], name="F-RGB", flat_outputs="spec") == CONDITIONS["F-RGB"]
     table = {name: (c.architecture, c.motor_babbling, c.model_babbling, c.tool_choice)
@@ -24,6 +24,14 @@ def test_the_six_conditions_of_the_paper_and_the_texts_f_rgb():
     assert {CONDITIONS[name].interest_measure for name in PAPER} == {"local"}
 
 
+def test_the_2016_codes_unused_options_each_change_one_rule_of_h_p_amb():
+    base = CONDITIONS["H-P-AMB"]
+    for name, field, value in (("H-SM-AMB", "model_babbling", "softmax"),
+                               ("H-P-AMB-GTC", "tool_choice", "interest_greedy"),
+                               ("H-P-AMB-global", "interest_measure", "global")):
+        assert CONDITIONS[name] == dataclasses.replace(base, name=name, **{field: value})
+
+
 def test_recorded_configuration_keeps_its_keys():
     # a trial records as_dict(); a field added later is recorded only when it is set
     # otherwise, so that the files of the conditions as they were keep their bytes
@@ -33,8 +41,9 @@ def test_recorded_configuration_keeps_its_keys():
             "babbling_tie_rule", "tool_tie_rule", "tool_query", "motor_storage"]
     for c in CONDITIONS.values():
         recorded = c.as_dict()
-        assert list(recorded) == keys
+        assert list(recorded) == keys + (["interest_measure"] if c.interest_measure != "local" else [])
         assert recorded == {k: v for k, v in dataclasses.asdict(c).items() if k in recorded}
+    assert CONDITIONS["H-P-AMB-global"].as_dict()["interest_measure"] == "global"
 
 
 def test_design_constants_are_the_defaults():
@@ -82,10 +91,11 @@ def test_unknown_condition_lists_the_known_ones():
     ({"motor_storage": "raw"}, "'motor_storage' must be one of sent, clipped"),
     ({"flat_outputs": 25}, "'flat_outputs' must be a string"),
     ({"nn_buffer": 0}, "'nn_buffer' must be at least 1"),
-    ({"model_babbling": "softmax"}, "'model_babbling' must be one of random, proportional, greedy"),
-    ({"interest_measure": "lp"}, "'interest_measure' must be one of local"),
+    ({"model_babbling": "boltzmann"}, "'model_babbling' must be one of random, proportional, "
+                                      "greedy, softmax"),
+    ({"interest_measure": "lp"}, "'interest_measure' must be one of local, global"),
     ({"architecture": "deep"}, "'architecture'"),
-    ({"tool_choice": "best"}, "'tool_choice' must be one of competence, curiosity"),
+    ({"tool_choice": "best"}, "'tool_choice' must be one of competence, curiosity, interest_greedy"),
     ({"motor_babbling": 1}, "'motor_babbling' must be true or false"),
     ({"motor_babbling": True}, "needs architecture 'flat'"),
     ({"bootstrap": -1}, "'bootstrap' must be >= 0"),

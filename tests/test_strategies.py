@@ -1,30 +1,109 @@
-"""The curiosity rules as registered strategies: the registry, and rules added from outside
-the package."""
+"""The curiosity rules as registered strategies: the registry, the 2016 code's unused
+options against hand-computed values, and rules added from outside the package."""
+import math
+
 import numpy as np
 import pytest
 
 from hacob_mj import envs
 from hacob_mj.agent import Learner, make_condition, strategies
 from hacob_mj.agent.conditions import Condition
+from hacob_mj.agent.interest import GlobalProgress
 
 SPEC = envs.spec("planar_tools_kinematic")
 
 
+def within(freq, want, n):
+    """Every frequency within 4 standard errors of its probability."""
+    want = np.asarray(want, dtype=float)
+    return np.all(np.abs(np.asarray(freq) - want) < 4 * np.sqrt(want * (1 - want) / n) + 1e-9)
+
+
 def test_built_in_rules_and_their_kinds():
-    assert strategies.names("model_babbling") == ("random", "proportional", "greedy")
-    assert strategies.names("tool_choice") == ("competence", "curiosity")
-    assert strategies.names("interest_measure") == ("local",)
+    assert strategies.names("model_babbling") == ("random", "proportional", "greedy", "softmax")
+    assert strategies.names("tool_choice") == ("competence", "curiosity", "interest_greedy")
+    assert strategies.names("interest_measure") == ("local", "global")
     assert list(strategies.KINDS) == ["model_babbling", "tool_choice", "interest_measure"]
     with pytest.raises(ValueError, match="unknown kind of strategy 'babbling'"):
         strategies.names("babbling")
     with pytest.raises(ValueError, match="unknown tool_choice 'nearest'; registered: competence, "
-                                         "curiosity \\(add one"):
+                                         "curiosity, interest_greedy"):
         strategies.get("tool_choice", "nearest")
+
+
+@pytest.mark.parametrize("weights", [[0.1, 0.2, 0.3, 0.0, 0.0, 0.4], [0.01, 0.02, 0.0, 0.0, 0.005, 0.0]])
+def test_softmax_babbling_at_temperature_0_1(weights):
+    L = Learner(SPEC, make_condition("H-SM-AMB"))
+    for mod, w in zip(L.modules, weights):
+        mod.interest.interest = w
+    n = 30000
+    rng = np.random.default_rng(0)
+    f = np.bincount([L.choose_module(rng) for _ in range(n)], minlength=6) / n
+    e = np.exp(np.array(weights) / 0.1)
+    assert within(f, e / e.sum(), n)
+
+
+def test_softmax_uniform_at_zero_and_no_overflow():
+    rng = np.random.default_rng(1)
+    from hacob_mj.agent import choice
+    n = 6000
+    f = np.bincount([choice.softmax([0.0] * 3, 0.1, rng) for _ in range(n)], minlength=3) / n
+    assert within(f, np.full(3, 1 / 3), n)
+    assert {choice.softmax([500.0, 1.0, 0.0], 0.1, rng) for _ in range(50)} == {0}   # exp(5000) overflows
+    with pytest.raises(ValueError, match="temperature must be > 0"):
+        strategies.babbling.softmax(0.0)
 
 
 def tools(condition, **overrides):
     L = Learner(SPEC, make_condition(condition, overrides))
     return L, *(L.modules[L.position(n)] for n in (4, 3, 6))
+
+
+@pytest.mark.parametrize("tie_rule,p_tie", [("first", 0.05 + 0.9), ("random", 0.05 + 0.45)])
+def test_greedy_tool_choice_by_interest(tie_rule, p_tie):
+    L, m4, m3, m6 = tools("H-P-AMB-GTC", tool_tie_rule=tie_rule)
+    rng = np.random.default_rng(2)
+    n = 20000
+
+    def p3():
+        return np.mean([L.choose_child(m4, np.zeros(2), rng) == L.position(3) for _ in range(n)])
+    m3.interest.interest, m6.interest.interest = 0.1, 0.3
+    assert within([p3()], [0.1 * 0.5], n)                     # 0.1 uniform, else module 6
+    m3.interest.interest = m6.interest.interest = 0.2          # a tie: 'first' is 2016's argmax
+    assert within([p3()], [p_tie], n)
+
+
+def test_global_progress_by_hand():
+    im = GlobalProgress([0.0, 0.0], [3.0, 4.0], window=4, floor=0.0)   # diagonal 5
+    assert im.interest == 0.0
+    reached = [[0, 1], [0, 2], [0, 0.5], [0, 3], [0, 0]]
+    c = [-1 / 5, -2 / 5, -0.5 / 5, -3 / 5, 0.0]
+    got = [im.update([0.0, 0.0], r) for r in reached]
+    assert [g[0] for g in got] == pytest.approx(c) and len(im) == 5
+    # n = 1: 0; n = 2: |c2 - c1|; n = 3: |mean(c2, c3) - c1|; then the last 4 only
+    want = [0.0, abs(c[1] - c[0]), abs((c[1] + c[2]) / 2 - c[0]),
+            abs((c[2] + c[3]) / 2 - (c[0] + c[1]) / 2), abs((c[3] + c[4]) / 2 - (c[1] + c[2]) / 2)]
+    assert [g[1] for g in got] == pytest.approx(want)
+    assert im.interest == pytest.approx(want[-1])
+    # the same competence everywhere is no progress, wherever the goals were
+    other = GlobalProgress([0.0, 0.0], [3.0, 4.0], window=4, floor=0.0)
+    for r in reached:
+        other.update(np.array(r), np.array(r) + [0.0, 1.0])
+    assert other.interest == 0.0 and other.competences == pytest.approx([-0.2] * 5)
+
+
+def test_global_progress_in_the_learner():
+    L = Learner(SPEC, make_condition("H-P-AMB-global", {"competence_window": 10}))
+    assert all(isinstance(mod.interest, GlobalProgress) and mod.interest.window == 10 for mod in L.modules)
+    rng = np.random.default_rng(3)
+    world = envs.load("planar_tools_kinematic")
+    for _ in range(30):
+        plan = L.plan(rng, module=L.position(1))
+        L.learn(plan, plan.m, world.execute(plan.m))
+    hand = L.modules[L.position(1)].interest
+    c = hand.competences[-10:]
+    assert len(hand) == 30 and L.interests()[0] == pytest.approx(abs(c[5:].mean() - c[:5].mean()))
+    assert L.interests()[1:].sum() == 0.0                     # only the babbling module scores
 
 
 # --- rules from outside the package ---------------------------------------------------------
@@ -88,3 +167,16 @@ def test_a_tool_choice_from_outside_must_pick_a_child():
     assert L.choose_child(m4, np.ones(2), rng) == L.position(6)
     with pytest.raises(ValueError, match="for module 4; its children are at positions"):
         L.choose_child(m4, -np.ones(2), rng)
+
+
+def test_softmax_at_another_temperature_registers_as_its_own_rule():
+    strategies.register("model_babbling", "test-softmax-1", strategies.babbling.softmax(1.0))
+    with pytest.raises(ValueError, match="already registered"):
+        strategies.register("model_babbling", "test-softmax-1", strategies.babbling.softmax(2.0))
+    L = Learner(SPEC, Condition("H-SM1", model_babbling="test-softmax-1"))
+    for mod, w in zip(L.modules, [1.0, 0, 0, 0, 0, 0]):
+        mod.interest.interest = w
+    n = 20000
+    rng = np.random.default_rng(5)
+    p = np.mean([L.choose_module(rng) == 0 for _ in range(n)])
+    assert within([p], [math.e / (math.e + 5)], n)

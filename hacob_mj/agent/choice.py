@@ -4,6 +4,8 @@ Each function draws from ``rng`` in a fixed order (the epsilon test first, then 
 choice), so a rule built from them is a pure function of the generator's state."""
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 
@@ -50,6 +52,16 @@ def greedy(weights, epsilon: float, rule: str, rng: np.random.Generator) -> int:
     if rng.random() < epsilon:
         return int(rng.integers(len(weights)))
     return best(weights, rule, rng)
+
+
+def softmax(weights, temperature: float, rng: np.random.Generator) -> int:
+    """Index with probability proportional to exp(w / temperature); uniform while the
+    weights sum to 0 (explauto's ``softmax_choice``, which the 2016 supervisor called)."""
+    weights = [float(w) for w in weights]
+    if sum(weights) == 0.0:
+        return int(rng.integers(len(weights)))
+    top = max(weights)
+    return weighted([math.exp((w - top) / temperature) for w in weights], rng)
 
 
 def closest(sqdists, rule: str, rng: np.random.Generator) -> int:

@@ -1,4 +1,5 @@
-"""The six learning conditions of the paper as named, overridable configurations.
+"""The six learning conditions of the paper, and the 2016 code's unused options, as named,
+overridable configurations.
 
 Every choice and every constant of DESIGN.md section 5 is a field of ``Condition`` with
 DESIGN's value as its default, so that a suite can vary one of them (the reproduction
@@ -34,11 +35,13 @@ class Condition:
     # flat only: True = random motor parameters every iteration (F-RmB), no goals
     motor_babbling: bool = False
     # which module picks the goal, a registered strategy: "random" = uniform, "proportional"
-    # = epsilon + proportional to interest, "greedy" = epsilon + the most interesting
+    # = epsilon + proportional to interest, "greedy" = epsilon + the most interesting;
+    # "softmax" = exp(interest / 0.1), the 2016 code's unused mode
     model_babbling: str = "proportional"
     # a module with several children (2D: module 4 between 3 and 6), a registered strategy:
     # "competence" = the one whose stored outputs come nearest to the goal; "curiosity" = by
-    # interest (CTC)
+    # interest (CTC); "interest_greedy" = ctc_uniform_probability uniform, else the most
+    # interesting (the 2016 code's unused mode)
     tool_choice: str = "competence"
     # exploration noise of the motor module: sigma = noise_ratio * (high - low) per dimension
     noise_ratio: float = 0.01
@@ -84,7 +87,9 @@ class Condition:
     # the motor bounds before it is sent
     motor_storage: str = "sent"
     # how a module's interest is measured, a registered strategy: "local" = DESIGN's (goal
-    # interest |c - mean c of the k nearest goals|, followed at rate 1 / interest_rate)
+    # interest |c - mean c of the k nearest goals|, followed at rate 1 / interest_rate);
+    # "global" = |change of mean competence| between the halves of the last
+    # competence_window goals (the 2016 code's unused mode)
     interest_measure: str = "local"
 
     def __post_init__(self):
@@ -182,6 +187,13 @@ def with_overrides(base: Condition, overrides: dict | None) -> Condition:
     return dataclasses.replace(base, **overrides)
 
 
+#: the 2016 code's options that the paper did not use, one change from H-P-AMB each
+EXTRA = (
+    Condition("H-SM-AMB", model_babbling="softmax"),
+    Condition("H-P-AMB-GTC", tool_choice="interest_greedy"),
+    Condition("H-P-AMB-global", interest_measure="global"),
+)
+
 CONDITIONS: dict[str, Condition] = {
     c.name: c for c in (
         Condition("F-RmB", architecture="flat", motor_babbling=True, model_babbling="random"),
@@ -191,7 +203,7 @@ CONDITIONS: dict[str, Condition] = {
         Condition("H-P-AMB", model_babbling="proportional"),
         Condition("H-GR-AMB", model_babbling="greedy"),
         Condition("H-P-AMB-CTC", model_babbling="proportional", tool_choice="curiosity"),
-    )
+    ) + EXTRA
 }
 
 

@@ -4,6 +4,9 @@ Goals are drawn uniformly in the module's output bounds and scored by a competen
 ``InterestModel`` is DESIGN's measure, the one the paper ran: the interest of a goal is how
 much its competence differs from what was expected there (the mean competence of the k
 nearest earlier goals), and the module's interest follows it with rate 1 / interest_rate.
+``GlobalProgress`` is the other progress mode of the 2016 code's interest model (explauto's
+``MiscRandomInterest``, ``progress_mode='global'``), which the paper did not use: the
+change of competence over the module's recent goals, wherever they were.
 """
 from __future__ import annotations
 
@@ -88,3 +91,28 @@ class InterestModel(GoalSpace):
         """Store a scored goal (without touching the module interest)."""
         self._goals.add(goal)
         self._store(c)
+
+
+class GlobalProgress(GoalSpace):
+    """Global progress: the module interest is |mean of the second half - mean of the first
+    half| of the last ``window`` competences (0 with fewer than 2), where the goals were
+    does not matter. The 2016 code's interest model had this mode beside the local one."""
+
+    def __init__(self, low, high, window: int = 200, floor: float = 0.1):
+        super().__init__(low, high, floor)
+        self.window = int(window)
+
+    @property
+    def interest(self) -> float:
+        n = self._n
+        if n < 2:
+            return 0.0
+        recent = self._c[max(0, n - self.window): n]
+        half = len(recent) // 2
+        return abs(float(np.mean(recent[half:])) - float(np.mean(recent[:half])))
+
+    def update(self, goal, reached) -> tuple[float, float]:
+        """Score and store a goal: returns (competence, the module interest after it)."""
+        c = self.competence(goal, reached)
+        self._store(c)
+        return c, self.interest

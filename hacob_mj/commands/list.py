@@ -52,6 +52,7 @@ def _gym_environments() -> list[tuple[str, str]]:
 def main(args) -> int:
     from .. import envs
     from ..agent import strategies
+    from ..agent.conditions import EXTRA
     from ..registry import load_suite, suite_names
 
     print("worlds:")
@@ -63,10 +64,14 @@ def main(args) -> int:
     print("Gymnasium environments (import hacob_mj.gym; gymnasium.make(ID)):")
     for name, text in _gym_environments():
         print(f"  {name:28s} {text}")
-    print("conditions:")
+    extra = {c.name for c in EXTRA}
     rows, params = _conditions()
-    for name, text in rows:
-        print(f"  {name:24s} {text}".rstrip())
+    for heading, rows_here in (("conditions:", [r for r in rows if r[0] not in extra]),
+                               ("conditions from the 2016 code's options that the paper did not use:",
+                                [r for r in rows if r[0] in extra])):
+        print(heading)
+        for name, text in rows_here:
+            print(f"  {name:24s} {text}".rstrip())
     if params:
         print("  overridable parameters (defaults, the same in every condition):")
         print(textwrap.fill(params, width=100, initial_indent="    ", subsequent_indent="    "))

@@ -1,5 +1,9 @@
-"""Tool choice: which child of a module reaches its goal (DESIGN.md 5), as registered rules:
-the paper's two ('competence', the more competent tool; 'curiosity', CTC)."""
+"""Tool choice: which child of a module reaches its goal (DESIGN.md 5), as registered rules.
+
+The paper's two ('competence', the more competent tool; 'curiosity', CTC) and the 2016
+supervisor's unused 'interest_greedy' mode (``choose_space_child``: uniform with
+probability 0.1, otherwise the child of highest module interest, ties to the first).
+"""
 from __future__ import annotations
 
 import numpy as np
@@ -47,5 +51,19 @@ def by_curiosity(condition):
     return rule
 
 
+def greedy_by_interest(condition):
+    """Uniform with probability ctc_uniform_probability (0.1, as in 2016), otherwise the
+    child of highest module interest (ties by tool_tie_rule: 'first' is the 2016 argmax)."""
+    uniform, tie_rule = condition.ctc_uniform_probability, condition.tool_tie_rule
+
+    def rule(learner, chooser, goal, rng):
+        kids = chooser.children
+        if rng.random() < uniform:
+            return kids[int(rng.integers(len(kids)))]
+        return kids[choice.best([learner.modules[j].interest.interest for j in kids], tie_rule, rng)]
+    return rule
+
+
 register("tool_choice", "competence", ByCompetence, "tool choice by competence")
 register("tool_choice", "curiosity", by_curiosity, "tool choice by curiosity")
+register("tool_choice", "interest_greedy", greedy_by_interest, "greedy tool choice by interest")
