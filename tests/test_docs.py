@@ -15,7 +15,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ["docs/extending.md"]
-REQUIRED = {"docs/extending.md": ["A Gymnasium agent loop"]}
+REQUIRED = {"docs/extending.md": ["A Gymnasium agent loop", "Adding a curiosity rule", "Adding a world"]}
 
 RUNS = "python"
 FENCE = re.compile(r"^(```+|~~~+)\s*(\S*)")

@@ -20,14 +20,15 @@ def within(freq, want, n):
 
 
 def test_built_in_rules_and_their_kinds():
-    assert strategies.names("model_babbling") == ("random", "proportional", "greedy", "softmax")
-    assert strategies.names("tool_choice") == ("competence", "curiosity", "interest_greedy")
-    assert strategies.names("interest_measure") == ("local", "global")
+    # the built-in ones first (other tests and the docs register more in this process)
+    assert strategies.names("model_babbling")[:4] == ("random", "proportional", "greedy", "softmax")
+    assert strategies.names("tool_choice")[:3] == ("competence", "curiosity", "interest_greedy")
+    assert strategies.names("interest_measure")[:2] == ("local", "global")
     assert list(strategies.KINDS) == ["model_babbling", "tool_choice", "interest_measure"]
     with pytest.raises(ValueError, match="unknown kind of strategy 'babbling'"):
         strategies.names("babbling")
     with pytest.raises(ValueError, match="unknown tool_choice 'nearest'; registered: competence, "
-                                         "curiosity, interest_greedy"):
+                                         "curiosity, interest_greedy"):  # (and any added since)
         strategies.get("tool_choice", "nearest")
 
 
