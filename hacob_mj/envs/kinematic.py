@@ -5,6 +5,8 @@ DESIGN.md section 3 is applied per step, over a batch of independent episodes at
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..dmp import N_STEPS, commands
@@ -58,8 +60,9 @@ def simulate(traj: np.ndarray) -> dict[str, np.ndarray]:
     active = np.flatnonzero(can_grasp.any(axis=1))
     if active.size:
         t0 = int(can_grasp[active].any(axis=0).argmax())
-        mags, ball[active] = _step_rules(hand[active], hand_angle[active], closing[active],
-                                         changed[active], t0)
+        step = _step_rules_one if active.size == 1 else _step_rules
+        mags, ball[active] = step(hand[active], hand_angle[active], closing[active],
+                                  changed[active], t0)
         magnets[active, t0:] = mags
     return {"hand": hand, "gripper": grip, "magnets": magnets, "ball": ball}
 
@@ -95,6 +98,50 @@ def _step_rules(hand, hand_angle, closing, changed, t0):
         on = caught_by >= 0
         ball = np.where(on[:, None], mag[rows, np.maximum(caught_by, 0)], ball)
     return magnets, ball
+
+
+def _step_rules_one(hand, hand_angle, closing, changed, t0):
+    """``_step_rules`` for one episode, on Python floats: the same operations in the same
+    order, so the same bits (numpy's per-step overhead made a single episode cost ~1 ms).
+    The cosines and sines come from numpy, as in the batched rules."""
+    h = hand[0].tolist()
+    cos_h = np.cos(np.pi * hand_angle[0]).tolist()
+    sin_h = np.sin(np.pi * hand_angle[0]).tolist()
+    closing, changed = closing[0].tolist(), changed[0].tolist()
+    rest = np.array([s[3] for s in P.STICKS])
+    cos_r, sin_r = np.cos(np.pi * rest).tolist(), np.sin(np.pi * rest).tolist()
+    lengths = [s[0] for s in P.STICKS]
+    sticks = range(len(P.STICKS))
+    hx = [s[1] for s in P.STICKS]
+    hy = [s[2] for s in P.STICKS]
+    mags = [(hx[i] + lengths[i] * cos_r[i], hy[i] + lengths[i] * sin_r[i]) for i in sticks]
+    held = [False] * len(lengths)
+    r_grasp, r_magnet = P.GRASP_RADIUS, P.MAGNET_RADIUS
+    bx, by = (float(v) for v in P.BALL_REST)
+    caught = -1
+    out = np.empty((1, N_STEPS - t0, 2, 2))
+    rec = out[0]
+    for t in range(t0, N_STEPS):
+        x, y = h[t]
+        for i in sticks:
+            if changed[t]:
+                held[i] = False
+            if closing[t] and not held[i]:
+                dx, dy = hx[i] - x, hy[i] - y
+                held[i] = math.sqrt(dx * dx + dy * dy) <= r_grasp
+            if held[i]:
+                hx[i], hy[i] = x, y
+                mags[i] = (x + lengths[i] * cos_h[t], y + lengths[i] * sin_h[t])
+        rec[t - t0] = mags
+        if caught < 0:
+            for i in sticks:          # stick 1 is checked before stick 2
+                dx, dy = mags[i][0] - bx, mags[i][1] - by
+                if math.sqrt(dx * dx + dy * dy) <= r_magnet:
+                    caught = i
+                    break
+        if caught >= 0:
+            bx, by = mags[caught]
+    return out, np.array([[bx, by]])
 
 
 def outcome(hand, gripper, magnets, ball) -> np.ndarray:
