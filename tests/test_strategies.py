@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+import hacob_mj
 from hacob_mj import envs
 from hacob_mj.agent import Learner, make_condition, strategies
 from hacob_mj.agent.conditions import Condition
@@ -135,7 +136,6 @@ def test_a_rule_registered_from_outside_runs_in_a_condition():
         strategies.register("model_babbling", "greedy", always_second)   # built-ins cannot change
     mine = Condition("H-mine", model_babbling="test-always-second")
     assert mine.as_dict()["model_babbling"] == "test-always-second"
-    import hacob_mj
     log = hacob_mj.run_trial("planar_tools_kinematic", mine, 50, 0).log
     assert (log.babbling_module[100:] == 2).all()
     assert (log.interests[100:, 1] > 0).any() and (log.interests[100:, [0, 2, 3, 4, 5]] == 0).all()
@@ -181,3 +181,57 @@ def test_softmax_at_another_temperature_registers_as_its_own_rule():
     rng = np.random.default_rng(5)
     p = np.mean([L.choose_module(rng) == 0 for _ in range(n)])
     assert within([p], [math.e / (math.e + 5)], n)
+
+
+# --- by import path, in a suite's worker processes -----------------------------------------
+
+OUTSIDE = '''"""Curiosity rules of a user, outside hacob_mj: a suite's workers import this module."""
+
+
+def least_babbled(condition):
+    """The module that has babbled least, ties to the first: a round robin."""
+    def rule(learner, rng):
+        goals = [len(mod.interest) for mod in learner.modules]
+        return goals.index(min(goals))
+    return rule
+'''
+
+SUITE = '''world = "planar_tools_kinematic"
+iterations = 60
+trials = 2
+conditions = [{{ name = "H-P-AMB", label = "H-RR-AMB", overrides = {{ model_babbling = "{rule}" }} }},
+              "H-P-AMB"]
+'''
+
+
+def test_a_rule_from_outside_runs_in_a_two_worker_suite(tmp_path, monkeypatch, capsys):
+    from hacob_mj.cli import main
+    from hacob_mj.experiment import log as trial_log
+    (tmp_path / "outside_rules.py").write_text(OUTSIDE)
+    monkeypatch.syspath_prepend(str(tmp_path))             # spawned workers get this sys.path
+    suite = tmp_path / "rr.toml"
+    suite.write_text(SUITE.format(rule="outside_rules:least_babbled"))
+    out = tmp_path / "out"
+    assert main(["run", str(suite), "--out", str(out), "--workers", "2", "--no-progress", "--no-report"]) == 0
+    for seed in (0, 1):
+        path = out / f"H-RR-AMB/trial-{seed}.npz"
+        log = trial_log.load(path)
+        assert log.meta["config"]["model_babbling"] == "outside_rules:least_babbled"
+        assert np.array_equal(log.babbling_module[100:], np.tile(np.arange(1, 7), 10))   # round robin
+        # the workers built the same rule this process builds: the same bytes
+        here = hacob_mj.run_trial("planar_tools_kinematic", "H-P-AMB", 60, seed,
+                                  overrides={"model_babbling": "outside_rules:least_babbled"})
+        here.log.meta["label"] = "H-RR-AMB"
+        assert here.save(tmp_path / f"here-{seed}.npz").read_bytes() == path.read_bytes()
+    assert strategies.get("model_babbling", "outside_rules:least_babbled").summary == \
+        "The module that has babbled least, ties to the first: a round robin."
+    # a path that does not resolve is refused before anything runs, naming the key
+    for rule, problem in (("outside_rules:nope", "module 'outside_rules' has no 'nope'"),
+                          ("not_a_module_here:rule", "cannot import 'not_a_module_here'")):
+        suite.write_text(SUITE.format(rule=rule))
+        capsys.readouterr()
+        assert main(["run", str(suite), "--out", str(tmp_path / "bad"), "--workers", "2",
+                     "--no-progress", "--no-report"]) != 0
+        err = capsys.readouterr().err
+        assert "conditions[0]" in err and "'model_babbling'" in err and problem in err, err
+        assert not (tmp_path / "bad").exists()

@@ -145,7 +145,13 @@ def _validate(c: Condition) -> None:
 
     choice("architecture", ARCHITECTURES)
     for kind in strategies.KINDS:
-        choice(kind, strategies.names(kind))
+        if ":" not in getattr(c, kind):
+            choice(kind, strategies.names(kind))
+            continue
+        try:                                  # an import path: import it now, not in a worker
+            strategies.get(kind, getattr(c, kind))
+        except ValueError as err:
+            raise ValueError(f"condition field {kind!r}: {err}") from None
     choice("nn_tie_rule", NN_TIE_RULES)
     choice("babbling_tie_rule", TIE_RULES)
     choice("tool_tie_rule", TIE_RULES)

@@ -6,8 +6,9 @@ A condition names one rule of each kind (``Condition.model_babbling``, ``.tool_c
     from hacob_mj.agent import strategies
     strategies.register("model_babbling", "mine", lambda condition: my_rule, "my babbling")
 
-and name it in a condition (docs/extending.md, "Adding a curiosity rule"). Each kind's
-interface is a Protocol of ``registry``.
+and name it in a condition (docs/extending.md, "Adding a curiosity rule"), or name the
+factory by import path (``"package.module:factory"``), which a suite's worker processes
+import for themselves. Each kind's interface is a Protocol of ``registry``.
 """
 from . import babbling, measures, tools  # noqa: F401  (the built-in rules register themselves)
 from .registry import (KINDS, InterestMeasure, ModelBabbling, Strategy, ToolChoice, build, get,

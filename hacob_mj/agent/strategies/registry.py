@@ -4,9 +4,14 @@ A condition names its rules by the fields of the same names (``Condition.model_b
 ``.tool_choice``, ``.interest_measure``); the learner builds them through ``build``. A rule
 registered from outside the package (``register``) is a name like the built-in ones,
 checked by ``Condition`` and recorded in the trial's configuration.
+
+A name ``"package.module:factory"`` is an import path: the module is imported and the
+factory registered under that name when it is first asked for. A suite's worker processes
+start with only the built-in rules; an import path lets them find a rule of the user's.
 """
 from __future__ import annotations
 
+import importlib
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Callable, Protocol
 
@@ -97,11 +102,29 @@ def names(kind: str) -> tuple[str, ...]:
 
 
 def get(kind: str, name: str) -> Strategy:
+    """The rule ``name`` of ``kind``; an import path is imported and registered first."""
     rules = _kind(kind)
+    if name not in rules and isinstance(name, str) and ":" in name:
+        _import(kind, name)
     if name not in rules:
         raise ValueError(f"unknown {kind} {name!r}; registered: {', '.join(rules)} "
-                         f"(add one with hacob_mj.agent.strategies.register)")
+                         f"(add one with hacob_mj.agent.strategies.register, or name its "
+                         f"factory as 'package.module:factory')")
     return rules[name]
+
+
+def _import(kind: str, path: str) -> None:
+    module, _, attr = path.partition(":")
+    if not module or not attr or ":" in attr:
+        raise ValueError(f"{kind} {path!r}: an import path is 'package.module:factory'")
+    try:
+        factory = getattr(importlib.import_module(module), attr)
+    except ImportError as err:
+        raise ValueError(f"{kind} {path!r}: cannot import {module!r} ({err})") from err
+    except AttributeError:
+        raise ValueError(f"{kind} {path!r}: module {module!r} has no {attr!r}") from None
+    doc = (getattr(factory, "__doc__", None) or "").strip().splitlines()
+    register(kind, path, factory, doc[0] if doc else attr)
 
 
 def build(kind: str, name: str, *args):
