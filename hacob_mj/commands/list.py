@@ -10,8 +10,8 @@ def add_parser(sub) -> None:
     p.set_defaults(func=main)
 
 
-def describe_condition(c) -> str:
-    """A few words per condition, from its strategies' summaries (extra ones say so)."""
+def _describe(c) -> str:
+    """A few words per condition, from its rules' summaries."""
     from ..agent import strategies
     if c.architecture == "flat":
         if c.motor_babbling:
@@ -25,7 +25,7 @@ def _conditions() -> tuple[list[tuple[str, str]], str]:
     """(name, what it is) per condition, and the overridable parameters with defaults."""
     import dataclasses
     from ..agent.conditions import CONDITIONS
-    rows = [(name, describe_condition(c)) for name, c in CONDITIONS.items()]
+    rows = [(name, _describe(c)) for name, c in CONDITIONS.items()]
     conds = list(CONDITIONS.values())
     shared, varying = [], []
     for f in dataclasses.fields(conds[0]):

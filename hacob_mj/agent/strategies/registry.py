@@ -118,11 +118,13 @@ def _import(kind: str, path: str) -> None:
     if not module or not attr or ":" in attr:
         raise ValueError(f"{kind} {path!r}: an import path is 'package.module:factory'")
     try:
-        factory = getattr(importlib.import_module(module), attr)
-    except ImportError as err:
-        raise ValueError(f"{kind} {path!r}: cannot import {module!r} ({err})") from err
-    except AttributeError:
-        raise ValueError(f"{kind} {path!r}: module {module!r} has no {attr!r}") from None
+        imported = importlib.import_module(module)
+    except Exception as err:               # the user's module: missing, or failing on import
+        raise ValueError(f"{kind} {path!r}: cannot import {module!r} "
+                         f"({type(err).__name__}: {err})") from err
+    factory = getattr(imported, attr, None)
+    if factory is None:
+        raise ValueError(f"{kind} {path!r}: module {module!r} has no {attr!r}")
     doc = (getattr(factory, "__doc__", None) or "").strip().splitlines()
     register(kind, path, factory, doc[0] if doc else attr)
 
