@@ -32,17 +32,13 @@ def test_the_2016_codes_unused_options_each_change_one_rule_of_h_p_amb():
         assert CONDITIONS[name] == dataclasses.replace(base, name=name, **{field: value})
 
 
-def test_recorded_configuration_keeps_its_keys():
-    # a trial records as_dict(); a field added later is recorded only when it is set
-    # otherwise, so that the files of the conditions as they were keep their bytes
+def test_recorded_configuration_is_every_field():
     keys = ["name", "architecture", "motor_babbling", "model_babbling", "tool_choice", "noise_ratio",
             "k", "competence_window", "interest_rate", "epsilon", "ctc_uniform_probability",
             "ctc_epsilon", "bootstrap", "competence_floor", "flat_outputs", "nn_tie_rule", "nn_buffer",
-            "babbling_tie_rule", "tool_tie_rule", "tool_query", "motor_storage"]
+            "babbling_tie_rule", "tool_tie_rule", "tool_query", "motor_storage", "interest_measure"]
     for c in CONDITIONS.values():
-        recorded = c.as_dict()
-        assert list(recorded) == keys + (["interest_measure"] if c.interest_measure != "local" else [])
-        assert recorded == {k: v for k, v in dataclasses.asdict(c).items() if k in recorded}
+        assert list(c.as_dict()) == keys and c.as_dict() == dataclasses.asdict(c)
     assert CONDITIONS["H-P-AMB-global"].as_dict()["interest_measure"] == "global"
 
 

@@ -96,20 +96,11 @@ class Condition:
         _validate(self)
 
     def as_dict(self) -> dict:
-        """What a trial records as its configuration (and resume compares): every field,
-        except a field of ``RECORDED_WHEN_SET`` at its default."""
-        out = dataclasses.asdict(self)
-        for key in RECORDED_WHEN_SET:
-            if out[key] == _FIELDS[key].default:
-                del out[key]
-        return out
+        """Every field: what a trial records as its configuration (and resume compares)."""
+        return dataclasses.asdict(self)
 
 
 _FIELDS = {f.name: f for f in dataclasses.fields(Condition)}
-#: fields added after trial files were first written, at the default that gives the
-#: earlier behaviour: recorded only when set otherwise, so that a trial's bytes do not
-#: change and an earlier run still resumes
-RECORDED_WHEN_SET = ("interest_measure",)
 
 
 def _check_type(key: str, value, kind):
