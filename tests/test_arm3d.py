@@ -13,6 +13,7 @@ from hacob_mj.dmp import N_STEPS
 from hacob_mj.envs import arm3d_spec as A
 from hacob_mj.envs.arm3d_mujoco import ARM3D_RULES, MujocoArm3DWorld
 from hacob_mj.experiment.trial import run_trial
+from records import layout_values
 
 OBJ = mujoco.mjtObj
 
@@ -155,12 +156,7 @@ def test_outcome_layout_matches_recorded_steps(world):
     s = world.execute(m)
     assert s.shape == (35,)
     np.testing.assert_array_equal(s, rec["outcome"])
-    k = list(A.SAMPLE_STEPS)
-    expected = np.concatenate([
-        rec["hand"][k, 0], rec["hand"][k, 1], rec["hand"][k, 2], rec["gripper"][k],
-        *(rec["magnets"][k, i, c] for i in range(2) for c in range(3)),
-        rec["ball"][-1], *A.box_outcome(rec["ball"][-1][None]),
-    ])
+    expected = A.LAYOUT.assemble(layout_values(A.LAYOUT, rec, A.box_outcome))[0]
     np.testing.assert_allclose(s, np.clip(expected, A.SENSORY_LOW, A.SENSORY_HIGH), atol=0)
 
 

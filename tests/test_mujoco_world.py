@@ -10,6 +10,7 @@ from hacob_mj.envs import planar_spec as P
 from hacob_mj.envs.mujoco_rules import PLANAR_RULES, RuleConfig, StickNames, ToolRules
 from hacob_mj.envs.planar_mujoco import MujocoPlanarWorld, SimulationError
 from hacob_mj.paths import model_path
+from records import layout_values
 
 
 @pytest.fixture(scope="module")
@@ -49,12 +50,7 @@ def test_outcome_layout_matches_recorded_steps(world):
     s = world.execute(m)
     assert s.shape == (25,) and s.dtype == np.float64
     np.testing.assert_array_equal(s, rec["outcome"])
-    k = list(P.SAMPLE_STEPS)
-    expected = np.concatenate([
-        rec["hand"][k, 0], rec["hand"][k, 1], rec["gripper"][k],
-        rec["magnets"][k, 0, 0], rec["magnets"][k, 0, 1], rec["magnets"][k, 1, 0], rec["magnets"][k, 1, 1],
-        rec["ball"][-1], *P.box_outcome(rec["ball"][-1][None]),
-    ])
+    expected = P.LAYOUT.assemble(layout_values(P.LAYOUT, rec, P.box_outcome))[0]
     np.testing.assert_allclose(s, np.clip(expected, P.SENSORY_LOW, P.SENSORY_HIGH), atol=0)
     assert set(world.spaces) == {"hand", "stick1", "stick2", "object", "boxes"}
     assert world.spaces["object"].slice == slice(21, 23)

@@ -75,6 +75,23 @@ def motor_sets():
     return {"random": M[0], "stick": stick[0], "object": moved[0]}
 
 
+# the observation that holds each point of the outcome layout
+POINT_OBS = {"hand": "hand", "stick1": "stick1_magnet", "stick2": "stick2_magnet", "ball": "ball"}
+SCALAR_OBS = {"gripper": "gripper", "box": "box", "dist": "box_distance"}
+
+
+def channels(obs, k):
+    """Each outcome channel of ``P.LAYOUT`` from the observations of the 50 steps: the
+    samples at steps k, the final values at the last step."""
+    values = {}
+    for name in P.LAYOUT.sampled + P.LAYOUT.final:
+        point, axis = P.LAYOUT.split(name)
+        steps = k if name in P.LAYOUT.sampled else [-1]
+        read = [obs[t][SCALAR_OBS[name]][0] if axis is None else obs[t][POINT_OBS[point]][axis] for t in steps]
+        values[name] = np.array([read]) if name in P.LAYOUT.sampled else np.array(read)
+    return values
+
+
 def test_step_wise_commands_reproduce_the_episode_world(env):
     """Feeding the DMP commands of m one step at a time gives execute(m)'s outcome."""
     world = envs.load("planar_tools")
@@ -86,13 +103,8 @@ def test_step_wise_commands_reproduce_the_episode_world(env):
             ts = env.step(commands[len(obs)])
             obs.append(ts.observation)
         assert len(obs) == 50
-        k = list(P.SAMPLE_STEPS)
-        got = np.concatenate([
-            [obs[t]["hand"][0] for t in k], [obs[t]["hand"][1] for t in k], [obs[t]["gripper"][0] for t in k],
-            [obs[t]["stick1_magnet"][0] for t in k], [obs[t]["stick1_magnet"][1] for t in k],
-            [obs[t]["stick2_magnet"][0] for t in k], [obs[t]["stick2_magnet"][1] for t in k],
-            obs[-1]["ball"], obs[-1]["box"], obs[-1]["box_distance"],
-        ])
+        k = list(P.LAYOUT.sample_steps)
+        got = P.LAYOUT.assemble(channels(obs, k))[0]
         expected = world.execute(m)
         np.testing.assert_allclose(np.clip(got, P.SENSORY_LOW, P.SENSORY_HIGH), expected, atol=1e-9, err_msg=name)
 

@@ -4,8 +4,9 @@
 and the stability checks are ``MujocoToolWorld``'s, the grasp / release / magnet rules
 ``ToolRules``' with 3-D distances. The sticks are free bodies, so placing one at the
 gripper sets its whole pose (``FreeStickRules``). The 35 outcome values, read from the
-simulation, are laid out as in ``arm3d_spec``: hand x, y, z and gripper state at the three
-sample steps, each magnet's x, y, z at them, the ball's final x, y, z, box and distance.
+simulation, are laid out by ``arm3d_spec.LAYOUT``: hand x, y, z and gripper state at the
+three sample steps, each magnet's x, y, z at them, the ball's final x, y, z, box and
+distance.
 """
 from __future__ import annotations
 
@@ -73,25 +74,9 @@ class MujocoArm3DWorld(MujocoToolWorld):
     def __init__(self, name: str = "arm3d_tools", xml_path: str | Path | None = None,
                  rules: RuleConfig = ARM3D_RULES):
         super().__init__(A.arm3d_spec(name), xml_path if xml_path is not None else model_path(MODEL_FILE),
-                         rules, ACTUATOR_COMMANDS, A.SAMPLE_STEPS, rules_class=FreeStickRules)
-        d, r = self.data, self.rules
-        if len(r.stick_body) != 2:
-            raise ValueError("the arm3d outcome layout has two sticks")
-        self._hand_pos = d.site_xpos[r.gripper_site]        # row views, see ToolRules
-        self._mag_pos = [d.site_xpos[s] for s in r.magnet_site]
-        self._ball_pos = d.xpos[r.ball_body]
-
-    def _sample(self, k: int, out: np.ndarray) -> None:
-        hand, (m1, m2) = self._hand_pos, self._mag_pos
-        out[k], out[3 + k], out[6 + k] = hand[0], hand[1], hand[2]
-        out[9 + k] = self.rules.gripper_state
-        out[12 + k], out[15 + k], out[18 + k] = m1[0], m1[1], m1[2]
-        out[21 + k], out[24 + k], out[27 + k] = m2[0], m2[1], m2[2]
-
-    def _final(self, out: np.ndarray) -> None:
-        out[30:33] = self._ball_pos
+                         rules, ACTUATOR_COMMANDS, rules_class=FreeStickRules)
 
     def _finish_batch(self, out: np.ndarray) -> None:
         box, dist = A.box_outcome(out[:, A.OBJECT])
-        out[:, 33] = box
-        out[:, 34] = dist
+        out[:, A.LAYOUT.index("box")] = box
+        out[:, A.LAYOUT.index("dist")] = dist

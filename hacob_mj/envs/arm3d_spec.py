@@ -20,7 +20,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .spec import BehaviourRule, Space, TOOL_CHOICE, TOOL_HIERARCHY, WorldSpec
+from .layout import OutcomeLayout
+from .spec import BehaviourRule, Space, TOOL_CHOICE, TOOL_EXPLORATION, TOOL_HIERARCHY, WorldSpec
 
 N_JOINTS = 4                     # yaw, then three pitch joints
 N_DMPS = N_JOINTS + 1            # + the gripper
@@ -84,19 +85,19 @@ def box_outcome(ball: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 # ------------------------------------------------------------------ outcome layout
-# [hx(3), hy(3), hz(3), g(3), s1x(3), s1y(3), s1z(3), s2x(3), s2y(3), s2z(3),
-#  ball x, y, z, box, dist]: each channel's 3 samples, channel by channel, as in 2D.
-HAND = slice(0, 12)
-STICK1 = slice(12, 21)
-STICK2 = slice(21, 30)
-OBJECT = slice(30, 33)
-BOXES_SPACE = slice(33, 35)
-SENSORY_DIM = 35
-
-
-def final_index(space: slice, channel: int) -> int:
-    """Index of the last sample of ``channel`` (0 = x, 1 = y, 2 = z) of a 3-sample space."""
-    return space.start + 3 * channel + 2
+# each channel's 3 samples, channel by channel, as in 2D, then the ball, box and distance
+LAYOUT = OutcomeLayout(
+    sample_steps=SAMPLE_STEPS,
+    sampled=("hand_x", "hand_y", "hand_z", "gripper", "stick1_x", "stick1_y", "stick1_z",
+             "stick2_x", "stick2_y", "stick2_z"),
+    final=("ball_x", "ball_y", "ball_z", "box", "dist"),
+)
+HAND = LAYOUT.span("hand_x", "gripper")
+STICK1 = LAYOUT.span("stick1_x", "stick1_z")
+STICK2 = LAYOUT.span("stick2_x", "stick2_z")
+OBJECT = LAYOUT.span("ball_x", "ball_z")
+BOXES_SPACE = LAYOUT.span("box", "dist")
+SENSORY_DIM = LAYOUT.dim
 
 
 def _bounds() -> tuple[np.ndarray, np.ndarray]:
@@ -108,21 +109,21 @@ def _bounds() -> tuple[np.ndarray, np.ndarray]:
     0): a position the arm takes through the table (there are no contacts) is clipped to
     it."""
     h = SHOULDER_HEIGHT
-    lo, hi = [], []
+    bounds = {}
 
-    def around(r: float, floor: float | None = None):
-        lo.extend([-r] * 3 + [-r] * 3 + [h - r if floor is None else floor] * 3)
-        hi.extend([r] * 3 + [r] * 3 + [h + r] * 3)
+    def around(point: str, r: float, floor: float | None = None):
+        bounds.update({f"{point}_x": (-r, r), f"{point}_y": (-r, r),
+                       f"{point}_z": (h - r if floor is None else floor, h + r)})
 
-    around(REACH)
-    lo.extend([-1.0] * 3)
-    hi.extend([1.0] * 3)
-    for length, *_ in STICKS:
-        around(REACH + length, floor=0.0)
-    r = REACH + max(s[0] for s in STICKS)
-    lo.extend([-r, -r, 0.0, 0.0, 0.0])
-    hi.extend([r, r, h + r, float(len(BOXES)), DIST_CLIP])
-    return np.array(lo), np.array(hi)
+    around("hand", REACH)
+    bounds["gripper"] = (-1.0, 1.0)
+    for i, (length, *_) in enumerate(STICKS):
+        around(f"stick{i + 1}", REACH + length, floor=0.0)
+    around("ball", REACH + max(s[0] for s in STICKS), floor=0.0)
+    bounds["box"] = (0.0, float(len(BOXES)))
+    bounds["dist"] = (0.0, DIST_CLIP)
+    return (LAYOUT.vector({name: lo for name, (lo, _) in bounds.items()}),
+            LAYOUT.vector({name: hi for name, (_, hi) in bounds.items()}))
 
 
 SENSORY_LOW, SENSORY_HIGH = _bounds()
@@ -143,9 +144,9 @@ def arm3d_spec(name: str = "arm3d_tools") -> WorldSpec:
     ball = np.asarray(BALL_REST)
     m1, m2 = rest_magnet(0), rest_magnet(1)
     behaviour = BehaviourRule(
-        object=tuple((OBJECT.start + c, float(ball[c])) for c in range(3)),
-        stick=tuple((final_index(STICK1, c), float(m1[c])) for c in range(3))
-        + tuple((final_index(STICK2, c), float(m2[c])) for c in range(3)),
+        object=tuple((LAYOUT.index(f"ball_{axis}"), float(ball[c])) for c, axis in enumerate("xyz")),
+        stick=tuple((LAYOUT.last(f"stick{i + 1}_{axis}"), float(rest[c]))
+                    for i, rest in enumerate((m1, m2)) for c, axis in enumerate("xyz")),
     )
     return WorldSpec(
         name=name,
@@ -159,12 +160,8 @@ def arm3d_spec(name: str = "arm3d_tools") -> WorldSpec:
         tool_choice=dict(TOOL_CHOICE),
         behaviour=behaviour,
         # final positions in the table plane (x, y), on a 100 x 100 grid over the table
-        exploration={
-            "hand": (final_index(HAND, 0), final_index(HAND, 1)),
-            "stick_1": (final_index(STICK1, 0), final_index(STICK1, 1)),
-            "stick_2": (final_index(STICK2, 0), final_index(STICK2, 1)),
-            "object": (OBJECT.start, OBJECT.start + 1),
-        },
+        exploration={label: LAYOUT.final_xy(point) for label, point in TOOL_EXPLORATION.items()},
         exploration_bounds=TABLE,
-        box_index=BOXES_SPACE.start,
+        box_index=LAYOUT.index("box"),
+        layout=LAYOUT,
     )

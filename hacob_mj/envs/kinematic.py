@@ -98,15 +98,17 @@ def _step_rules(hand, hand_angle, closing, changed, t0):
 
 
 def outcome(hand, gripper, magnets, ball) -> np.ndarray:
-    """The 25-value outcome (before clipping) from per-step records, DESIGN.md layout."""
-    k = list(P.SAMPLE_STEPS)
+    """The 25-value outcome (before clipping) from per-step records, in ``P.LAYOUT``."""
+    L = P.LAYOUT
+    k = list(L.sample_steps)
+    points = {"hand": hand[:, k], "stick1": magnets[:, k, 0], "stick2": magnets[:, k, 1], "ball": ball}
     box, dist = P.box_outcome(ball)
-    return np.concatenate([
-        hand[:, k, 0], hand[:, k, 1], gripper[:, k],
-        magnets[:, k, 0, 0], magnets[:, k, 0, 1],
-        magnets[:, k, 1, 0], magnets[:, k, 1, 1],
-        ball, box[:, None], dist[:, None],
-    ], axis=1)
+    scalars = {"gripper": gripper[:, k], "box": box, "dist": dist}
+    values = {}
+    for name in L.sampled + L.final:
+        point, axis = L.split(name)
+        values[name] = scalars[name] if axis is None else points[point][..., axis]
+    return L.assemble(values)
 
 
 class KinematicPlanarWorld(World):

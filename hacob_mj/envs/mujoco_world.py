@@ -4,8 +4,11 @@ An episode, from rest: the motor parameters are rolled out as DMPs (clipped to
 [-1, 1]), giving 50 control steps of commands. Each control step writes the commands to
 the actuators, lets ``ToolRules`` release on a gripper change, runs the substeps of
 physics in one ``mj_step`` call, refreshes the positions and lets the rules grasp and
-catch. A subclass says which values the outcome holds (``_sample`` at each sample step,
-``_final`` and ``_finish_batch`` at the end); the values are read from the simulation.
+catch. The outcome is written in the order of the spec's ``OutcomeLayout``: each channel
+is read from the simulation (``hand_x``: the gripper site, ``stickN_y``: stick N's magnet
+site, ``ball_z``: the ball body, ``gripper``: the rules' gripper state) at the sample
+steps and at the end; a subclass fills what is computed from them (``_finish_batch``: box
+and distance).
 
 ``run_episode(m, on_step)`` runs the same loop with per-step records, for rendering and
 inspection; its ``outcome`` is filled by the same ``_sample``/``_final`` code as
@@ -21,6 +24,7 @@ import numpy as np
 from ..dmp import N_STEPS, check_motor, commands as dmp_commands
 from .base import World
 from .mujoco_rules import RuleConfig, ToolRules
+from .layout import OutcomeLayout
 from .spec import WorldSpec
 
 SUBSTEPS_NUMERIC = "hacob_substeps"
@@ -76,14 +80,13 @@ def check_warnings(data: mujoco.MjData, episode: int) -> None:
 class MujocoToolWorld(World):
     """A tool-use world on one MJCF: DMP commands -> control steps -> outcome.
 
-    ``commands`` maps actuator names to the index of the DMP dimension they follow;
-    ``sample_steps`` are the control steps the outcome samples (the last must be the last
-    step). Subclasses implement ``_sample``, ``_final`` and ``_finish_batch``.
+    ``commands`` maps actuator names to the index of the DMP dimension they follow; the
+    spec's layout says what the outcome holds (its last sample step must be the last
+    step). Subclasses implement ``_finish_batch``.
     """
 
     def __init__(self, spec: WorldSpec, xml_path: str | Path, rules: RuleConfig,
-                 commands: dict[str, int], sample_steps: tuple[int, ...],
-                 rules_class: type[ToolRules] = ToolRules):
+                 commands: dict[str, int], rules_class: type[ToolRules] = ToolRules):
         self.spec = spec
         self.xml_path = Path(xml_path)
         self.model = mujoco.MjModel.from_xml_path(str(self.xml_path))
@@ -95,22 +98,47 @@ class MujocoToolWorld(World):
         if spec.motor_dim != 3 * self.n_dmps:
             raise ValueError(f"world {spec.name!r}: {self.n_dmps} commanded dimensions need "
                              f"{3 * self.n_dmps} motor parameters, the spec has {spec.motor_dim}")
-        self.sample_steps = tuple(int(t) for t in sample_steps)
-        if self.sample_steps[-1] != N_STEPS - 1 or list(self.sample_steps) != sorted(set(self.sample_steps)):
-            raise ValueError(f"sample steps must increase and end with the last step {N_STEPS - 1}; "
-                             f"got {self.sample_steps}")
+        layout = spec.layout
+        if layout is None:
+            raise ValueError(f"world {spec.name!r}: a MuJoCo world needs its spec's outcome layout")
+        self.sample_steps = layout.sample_steps
+        if self.sample_steps[-1] != N_STEPS - 1:
+            raise ValueError(f"sample steps must end with the last step {N_STEPS - 1}; got {self.sample_steps}")
+        # (first index, read) per sampled channel; (index, read) per final value read here
+        self._sampled = [(layout.index(name, 0), self._reader(name, required=True)) for name in layout.sampled]
+        self._finals = [(layout.index(name), read) for name in layout.final
+                        if (read := self._reader(name)) is not None]
 
-    # ------------------------------------------------------------------ layout hooks
-    def _sample(self, k: int, out: np.ndarray) -> None:  # pragma: no cover - abstract
-        """Write the values of sample ``k`` (positions are those after the step)."""
-        raise NotImplementedError
+    # ------------------------------------------------------------------ the outcome
+    def _reader(self, name: str, required: bool = False):
+        """A function returning the current value of outcome channel ``name``, or None
+        for a value ``_finish_batch`` computes (an error for a sampled channel)."""
+        point, axis = OutcomeLayout.split(name)
+        rules, data = self.rules, self.data
+        rows = {"hand": data.site_xpos[rules.gripper_site], "ball": data.xpos[rules.ball_body]}
+        rows.update({f"stick{i + 1}": data.site_xpos[s] for i, s in enumerate(rules.magnet_site)})
+        if axis is not None and point in rows:
+            row = rows[point]          # a view into MjData's array: always the current value
+            return lambda: row[axis]
+        if name == "gripper":
+            return lambda: rules.gripper_state
+        if required:
+            raise KeyError(f"world {self.spec.name!r}: no way to read outcome channel {name!r} "
+                           f"(points: {', '.join(rows)}, each with _x/_y/_z; and gripper)")
+        return None
 
-    def _final(self, out: np.ndarray) -> None:  # pragma: no cover - abstract
-        """Write the values read at the end of the episode (the ball)."""
-        raise NotImplementedError
+    def _sample(self, k: int, out: np.ndarray) -> None:
+        """Write sample ``k`` of every sampled channel (positions are those after the step)."""
+        for start, read in self._sampled:
+            out[start + k] = read()
+
+    def _final(self, out: np.ndarray) -> None:
+        """Write the final values read from the simulation (the ball)."""
+        for i, read in self._finals:
+            out[i] = read()
 
     def _finish_batch(self, out: np.ndarray) -> None:  # pragma: no cover - abstract
-        """Fill what is computed from the other values (box, distance), for (n, d)."""
+        """Fill the final values computed from the others (box, distance), for (n, d)."""
         raise NotImplementedError
 
     # ------------------------------------------------------------------ episodes

@@ -2,9 +2,9 @@
 
 The episode loop is ``MujocoToolWorld``'s (12 motor parameters, 4 DMPs: 3 joints +
 gripper; the fast path the learner calls once per iteration: raw ``mujoco`` bindings,
-index arrays computed once, no per-step allocation). This class says where the 25 outcome
-values are read from the simulation: the gripper site, the magnet sites and the ball body
-(DESIGN.md section 3 layout).
+index arrays computed once, no per-step allocation), and so is the reading of the 25
+outcome values in ``planar_spec.LAYOUT`` (DESIGN.md section 3). This class names the MJCF
+and its actuators, computes the box and distance, and gives the records in the plane.
 
 For rendering and inspection, ``world.model`` / ``world.data`` are the raw MuJoCo objects
 and ``world.run_episode(m, on_step)`` runs one episode calling ``on_step(t, model, data)``
@@ -40,23 +40,11 @@ class MujocoPlanarWorld(MujocoToolWorld):
     def __init__(self, name: str = "planar_tools", xml_path: str | Path | None = None,
                  rules: RuleConfig = PLANAR_RULES):
         super().__init__(P.planar_spec(name), xml_path if xml_path is not None else model_path(MODEL_FILE),
-                         rules, ACTUATOR_COMMANDS, P.SAMPLE_STEPS)
-        d, r = self.data, self.rules
-        self._hand_pos = d.site_xpos[r.gripper_site]          # row views, see ToolRules
-        self._mag_pos = [d.site_xpos[s] for s in r.magnet_site]
-        self._ball_pos = d.xpos[r.ball_body]
-
-    def _sample(self, k: int, out: np.ndarray) -> None:
-        hand, (mag1, mag2) = self._hand_pos, self._mag_pos
-        out[k], out[3 + k], out[6 + k] = hand[0], hand[1], self.rules.gripper_state
-        out[9 + k], out[12 + k] = mag1[0], mag1[1]
-        out[15 + k], out[18 + k] = mag2[0], mag2[1]
-
-    def _final(self, out: np.ndarray) -> None:
-        out[21], out[22] = self._ball_pos[0], self._ball_pos[1]
+                         rules, ACTUATOR_COMMANDS)
 
     def _finish_batch(self, out: np.ndarray) -> None:
-        out[:, 23], out[:, 24] = P.box_outcome(out[:, 21:23])
+        L = P.LAYOUT
+        out[:, L.index("box")], out[:, L.index("dist")] = P.box_outcome(out[:, L.span("ball_x", "ball_y")])
 
     def run_commands(self, cmd, on_step=None) -> dict[str, np.ndarray]:
         """The base records in the plane: ``hand`` (50, 2), ``hand_angle`` (50,) in units

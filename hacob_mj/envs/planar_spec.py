@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .spec import BehaviourRule, Space, TOOL_CHOICE, TOOL_HIERARCHY, WorldSpec
+from .layout import OutcomeLayout
+from .spec import BehaviourRule, Space, TOOL_CHOICE, TOOL_EXPLORATION, TOOL_HIERARCHY, WorldSpec
 
 SEGMENTS = (0.5, 0.3, 0.2)
 GRASP_RADIUS = 0.2
@@ -33,12 +34,21 @@ BOXES = np.array([  # (xmin, ymin, xmax, ymax), box number = row + 1
 ])
 BOX_CENTRES = 0.5 * (BOXES[:, :2] + BOXES[:, 2:])
 DIST_CLIP = 0.3
-SAMPLE_STEPS = (15, 32, 49)
 
-SENSORY_LOW = np.array([-1.0] * 9 + [-1.5] * 3 + [0.0] * 3 + [-1.5] * 3 + [0.0] * 3
-                       + [-2.0, -2.0, 0.0, 0.0])
-SENSORY_HIGH = np.array([1.0] * 9 + [1.5] * 3 + [1.5] * 3 + [1.5] * 3 + [1.5] * 3
-                        + [2.0, 2.0, 10.0, DIST_CLIP])
+# the 25 outcome values: hand x, y and gripper state, then each stick's magnet x, y, each
+# at steps 15, 32 and 49 (0-based); then the ball's final x, y, its box and distance
+LAYOUT = OutcomeLayout(
+    sample_steps=(15, 32, 49),
+    sampled=("hand_x", "hand_y", "gripper", "stick1_x", "stick1_y", "stick2_x", "stick2_y"),
+    final=("ball_x", "ball_y", "box", "dist"),
+)
+SAMPLE_STEPS = LAYOUT.sample_steps
+# the clipping bounds, also the goal-sampling bounds
+BOUNDS = {"hand_x": (-1.0, 1.0), "hand_y": (-1.0, 1.0), "gripper": (-1.0, 1.0),
+          "stick1_x": (-1.5, 1.5), "stick1_y": (0.0, 1.5), "stick2_x": (-1.5, 1.5), "stick2_y": (0.0, 1.5),
+          "ball_x": (-2.0, 2.0), "ball_y": (-2.0, 2.0), "box": (0.0, 10.0), "dist": (0.0, DIST_CLIP)}
+SENSORY_LOW = LAYOUT.vector({name: lo for name, (lo, _) in BOUNDS.items()})
+SENSORY_HIGH = LAYOUT.vector({name: hi for name, (_, hi) in BOUNDS.items()})
 
 
 def rest_magnet(stick: int) -> tuple[float, float]:
@@ -61,17 +71,18 @@ def _space(name: str, sl: slice) -> Space:
 
 
 def planar_spec(name: str) -> WorldSpec:
+    L = LAYOUT
     spaces = {
-        "hand": _space("hand", slice(0, 9)),
-        "stick1": _space("stick1", slice(9, 15)),
-        "stick2": _space("stick2", slice(15, 21)),
-        "object": _space("object", slice(21, 23)),
-        "boxes": _space("boxes", slice(23, 25)),
+        "hand": _space("hand", L.span("hand_x", "gripper")),
+        "stick1": _space("stick1", L.span("stick1_x", "stick1_y")),
+        "stick2": _space("stick2", L.span("stick2_x", "stick2_y")),
+        "object": _space("object", L.span("ball_x", "ball_y")),
+        "boxes": _space("boxes", L.span("box", "dist")),
     }
     behaviour = BehaviourRule(
-        object=((21, BALL_REST[0]),),
+        object=((L.index("ball_x"), BALL_REST[0]),),
         # DESIGN.md section 6 uses the rounded rest values -1.17 and 0.96
-        stick=((11, -1.17), (17, 0.96)),
+        stick=((L.index("stick1_x", -1), -1.17), (L.index("stick2_x", -1), 0.96)),
     )
     return WorldSpec(
         name=name,
@@ -84,7 +95,9 @@ def planar_spec(name: str) -> WorldSpec:
         hierarchy=TOOL_HIERARCHY,
         tool_choice=dict(TOOL_CHOICE),
         behaviour=behaviour,
-        exploration={"hand": (2, 5), "stick_1": (11, 14), "stick_2": (17, 20), "object": (21, 22)},
+        # final positions: (x index, y index) of each point's value at the end
+        exploration={label: L.final_xy(point) for label, point in TOOL_EXPLORATION.items()},
         exploration_bounds=(-2.0, 2.0, -2.0, 2.0),
-        box_index=23,
+        box_index=L.index("box"),
+        layout=L,
     )

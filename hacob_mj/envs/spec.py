@@ -12,6 +12,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .layout import OutcomeLayout
+
 
 @dataclass(frozen=True)
 class Space:
@@ -78,6 +80,12 @@ class WorldSpec:
     exploration_cells: int = 100
     box_index: int | None = None          # index in s of the number of the box reached
     extra: dict = field(default_factory=dict)
+    layout: OutcomeLayout | None = None   # the outcome's order (the MuJoCo worlds need it)
+
+    def __post_init__(self):
+        if self.layout is not None and self.layout.dim != self.sensory_dim:
+            raise ValueError(f"world {self.name!r}: its outcome layout has {self.layout.dim} values, "
+                             f"its sensory bounds {self.sensory_dim}")
 
     @property
     def sensory_dim(self) -> int:
@@ -108,3 +116,5 @@ TOOL_HIERARCHY = (
     Module(6, "stick2-object", "stick2", "object"),
 )
 TOOL_CHOICE = {4: (3, 6)}   # module 4 reaches its S_object goal with stick 1 (3) or stick 2 (6)
+# the paper's exploration measures (DESIGN.md section 6) and the point each follows
+TOOL_EXPLORATION = {"hand": "hand", "stick_1": "stick1", "stick_2": "stick2", "object": "ball"}
