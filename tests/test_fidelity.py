@@ -1,11 +1,15 @@
-"""Fidelity of the MuJoCo world to the exact kinematic model (issue 2, DESIGN.md section 4).
+"""Fidelity of the MuJoCo world to the exact kinematic model (DESIGN.md section 4).
 
-Random motor parameters almost never grasp a stick (0.9 %) or move the ball (0.03 %), so
+Random motor parameters almost never grasp a stick (0.76 %) or move the ball (0.04 %), so
 the episodes that exercise the welds are found by searching with the kinematic model:
 random scanning for stick episodes, then Gaussian perturbations of those (and of the
-ball-moving ones found) until there are enough that move the ball. On each set, the MuJoCo
-world must give the same behaviour category on >= 98 % of episodes and hand samples within
-0.01 (median) of the kinematic ones.
+ball-moving ones found) until there are enough that move the ball.
+
+The bounds are what the world achieves, with a margin of about 10 over the measured
+worst case, so that a regression shows (measured on these sets: every category equal;
+hand at most 8.4e-6 off, magnets 1.4e-4, the ball 3e-6; gripper and box identical).
+The distance to the nearest box centre follows the ball, so it cannot be identical where
+the ball is not: it is checked to differ by no more than the ball does.
 """
 import numpy as np
 import pytest
@@ -13,11 +17,16 @@ import pytest
 from hacob_mj import envs
 from hacob_mj.analysis.behaviour import HAND, OBJECT, STICK, behaviour
 from hacob_mj.bench.world import search_episodes
+from hacob_mj.envs import planar_spec as P
 
-HAND_XY = slice(0, 6)          # hx(3), hy(3)
-GRIPPER = slice(6, 9)
-MIN_AGREEMENT = 0.98
-MAX_MEDIAN_HAND_ERROR = 0.01
+LAYOUT = P.LAYOUT
+HAND_XY = LAYOUT.span("hand_x", "hand_y")
+GRIPPER = LAYOUT.span("gripper")
+MAGNETS = LAYOUT.span("stick1_x", "stick2_y")
+BALL = LAYOUT.span("ball_x", "ball_y")
+BOX, DIST = LAYOUT.index("box"), LAYOUT.index("dist")
+MAX_HAND_ERROR = 1e-4
+MAX_MAGNET_ERROR = 1e-3      # the ball sits on a magnet: the same bound
 N_RANDOM, N_STICK, N_OBJECT = 300, 120, 120
 
 
@@ -32,48 +41,65 @@ def searched(worlds):
     return search_episodes(worlds[1], N_STICK, N_OBJECT, seed=2016)
 
 
-def compare(worlds, M):
+def assert_faithful(worlds, M):
+    """Same category for every episode, the claimed bounds on every value."""
     mj, kin = worlds
     S, R = mj.execute_batch(M), kin.execute_batch(M)
     rule = kin.spec.behaviour
-    agreement = float(np.mean(behaviour(S, rule) == behaviour(R, rule)))
-    hand_error = float(np.median(np.abs(S[:, HAND_XY] - R[:, HAND_XY])))
-    return S, R, agreement, hand_error
+    np.testing.assert_array_equal(behaviour(S, rule), behaviour(R, rule))
+    assert np.abs(S[:, HAND_XY] - R[:, HAND_XY]).max() <= MAX_HAND_ERROR
+    np.testing.assert_array_equal(S[:, GRIPPER], R[:, GRIPPER])
+    assert np.abs(S[:, MAGNETS] - R[:, MAGNETS]).max() <= MAX_MAGNET_ERROR
+    ball_error = np.linalg.norm(S[:, BALL] - R[:, BALL], axis=1)
+    assert ball_error.max() <= MAX_MAGNET_ERROR
+    np.testing.assert_array_equal(S[:, BOX], R[:, BOX])
+    # the distance to the nearest box centre is 1-Lipschitz in the ball's position: it
+    # differs by no more than the ball does (and not at all where the ball agrees exactly)
+    assert (np.abs(S[:, DIST] - R[:, DIST]) <= ball_error + 1e-15).all()
+    return R
 
 
 def test_random_motor_parameters(worlds):
-    M = np.random.default_rng(1).uniform(-1, 1, (N_RANDOM, 12))
-    S, R, agreement, hand_error = compare(worlds, M)
-    assert agreement >= MIN_AGREEMENT
-    assert hand_error <= MAX_MEDIAN_HAND_ERROR
-    np.testing.assert_array_equal(S[:, GRIPPER], R[:, GRIPPER])
+    assert_faithful(worlds, np.random.default_rng(1).uniform(-1, 1, (N_RANDOM, 12)))
 
 
 def test_episodes_that_grasp_sticks(worlds, searched):
     stick, _ = searched
     assert len(stick) >= 100
-    S, R, agreement, hand_error = compare(worlds, stick)
-    rule = worlds[1].spec.behaviour
-    assert (behaviour(R, rule) == STICK).all()
-    # both tools are exercised
-    assert (np.abs(R[:, 11] + 1.17) > 0.01).sum() >= 20 and (np.abs(R[:, 17] - 0.96) > 0.01).sum() >= 20
-    assert agreement >= MIN_AGREEMENT
-    assert hand_error <= MAX_MEDIAN_HAND_ERROR
-    # the held sticks' magnets follow too
-    assert np.median(np.abs(S[:, 9:21] - R[:, 9:21])) <= MAX_MEDIAN_HAND_ERROR
+    R = assert_faithful(worlds, stick)
+    assert (behaviour(R, worlds[1].spec.behaviour) == STICK).all()
+    moved = moved_sticks(R)
+    assert moved[:, 0].sum() >= 20 and moved[:, 1].sum() >= 20      # both tools are exercised
 
 
 def test_episodes_that_move_the_ball(worlds, searched):
     _, obj = searched
     assert len(obj) >= 100
-    S, R, agreement, hand_error = compare(worlds, obj)
-    rule = worlds[1].spec.behaviour
-    assert (behaviour(R, rule) == OBJECT).all()
-    # the ball is moved with each of the two sticks
-    assert (np.abs(R[:, 11] + 1.17) > 0.01).sum() >= 10 and (np.abs(R[:, 17] - 0.96) > 0.01).sum() >= 10
-    assert agreement >= MIN_AGREEMENT
-    assert hand_error <= MAX_MEDIAN_HAND_ERROR
-    # the ball ends where the kinematic model puts it, and in the same box
-    assert np.median(np.linalg.norm(S[:, 21:23] - R[:, 21:23], axis=1)) <= MAX_MEDIAN_HAND_ERROR
-    assert np.mean(S[:, 23] == R[:, 23]) >= MIN_AGREEMENT
-    assert (behaviour(S, rule) != HAND).all()
+    R = assert_faithful(worlds, obj)
+    assert (behaviour(R, worlds[1].spec.behaviour) == OBJECT).all()
+    moved = moved_sticks(R)
+    assert moved[:, 0].sum() >= 10 and moved[:, 1].sum() >= 10      # the ball is moved with each stick
+    assert (behaviour(R, worlds[1].spec.behaviour) != HAND).all()
+
+
+@pytest.fixture(scope="module")
+def boxed(worlds, searched):
+    """Motor parameters whose kinematic episode ends with the ball in a box: small
+    perturbations of the ball-moving ones (about 1 in 110 of them)."""
+    kin = worlds[1]
+    rng = np.random.default_rng(3)
+    _, obj = searched
+    M = np.clip(np.repeat(obj, 60, axis=0) + rng.normal(0, 0.05, (len(obj) * 60, 12)), -1, 1)
+    return M[kin.execute_batch(M)[:, BOX] > 0]
+
+
+def test_episodes_that_put_the_ball_in_a_box(worlds, boxed):
+    assert len(boxed) >= 20
+    R = assert_faithful(worlds, boxed)
+    assert len(np.unique(R[:, BOX])) >= 3
+
+
+def moved_sticks(S):
+    """(n, 2): whether each stick's magnet ended away from its rest position."""
+    rule = envs.spec("planar_tools").behaviour
+    return np.stack([np.abs(S[:, i] - rest) > rule.tolerance for i, rest in rule.stick], axis=1)

@@ -4,6 +4,7 @@ import pytest
 from scipy.optimize import least_squares
 
 from hacob_mj import envs
+from hacob_mj.analysis.behaviour import OBJECT, STICK, behaviour
 from hacob_mj.envs import kinematic as K
 from hacob_mj.envs import planar_spec as P
 
@@ -203,17 +204,29 @@ def test_gripper_state_and_sampling_steps():
     np.testing.assert_allclose(s[3:6], hand[:, 1])
 
 
-def test_batch_equals_single_and_random_babbling_statistics():
-    rng = np.random.default_rng(3)
-    M = rng.uniform(-1, 1, (20000, 12))
+# Random motor babbling on this world, measured on 1 000 000 episodes (uniform m, seed
+# 2024): 'stick' in 0.7590 %, 'object' in 0.0381 % (DESIGN.md quotes 0.76 % / 0.047 % on
+# 200 000). A change of the rules or of the DMPs moves these rates.
+RANDOM_RATES = {"stick": (7590, 1_000_000), "object": (381, 1_000_000)}
+
+
+def test_batch_equals_single():
+    M = np.random.default_rng(3).uniform(-1, 1, (2000, 12))
     S = WORLD.execute_batch(M)
-    for i in rng.choice(20000, 20, replace=False):
+    for i in np.random.default_rng(4).choice(2000, 20, replace=False):
         np.testing.assert_array_equal(S[i], WORLD.execute(M[i]))
-    obj = np.abs(S[:, 21]) > 0.01
-    stick = ~obj & ((np.abs(S[:, 11] + 1.17) > 0.01) | (np.abs(S[:, 17] - 0.96) > 0.01))
-    # DESIGN.md: about 99 % hand, 0.9 % stick, 0.03 % object under random parameters
-    assert 0.4 < 100 * stick.mean() < 1.5
-    assert 100 * obj.mean() < 0.2
+
+
+def test_random_babbling_rates_are_the_measured_ones():
+    """Within 4 standard errors of the difference between this sample and the measured one."""
+    n, rng = 100_000, np.random.default_rng(3)
+    codes = np.concatenate([behaviour(WORLD.execute_batch(rng.uniform(-1, 1, (25_000, 12))), WORLD.spec.behaviour)
+                            for _ in range(n // 25_000)])
+    for name, code in (("stick", STICK), ("object", OBJECT)):
+        k, n0 = RANDOM_RATES[name]
+        p = k / n0
+        tolerance = 4 * np.sqrt(p * (1 - p) * (1 / n + 1 / n0))
+        assert abs(np.mean(codes == code) - p) <= tolerance, (name, np.mean(codes == code), p, tolerance)
 
 
 @pytest.mark.parametrize("bad,match", [

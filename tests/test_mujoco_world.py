@@ -44,6 +44,20 @@ def test_model_loads_and_steps():
     assert data.warning.number.sum() == 0
 
 
+def test_mjcf_boxes_are_the_spec_boxes(world):
+    """The geometry is the model's, the numbers the spec's: the two must agree."""
+    model = world.model
+    boxes = [g for g in range(model.ngeom) if (mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, g) or "")
+             .startswith("box")]
+    assert len(boxes) == len(P.BOXES)
+    for k, (xmin, ymin, xmax, ymax) in enumerate(P.BOXES):
+        g = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"box{k + 1}")
+        assert model.geom_bodyid[g] == 0 and model.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX
+        (x, y, _), (hx, hy, _) = model.geom_pos[g], model.geom_size[g]
+        np.testing.assert_allclose([x - hx, y - hy, x + hx, y + hy], [xmin, ymin, xmax, ymax], atol=1e-12)
+        np.testing.assert_allclose([2 * hx, 2 * hy], P.BOX_SIZE, atol=1e-12)
+
+
 def test_outcome_layout_matches_recorded_steps(world):
     m = np.random.default_rng(3).uniform(-1, 1, 12)
     rec = world.run_episode(m)
