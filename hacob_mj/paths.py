@@ -1,24 +1,41 @@
-"""Where the MJCF models and the suite TOML files are, from a checkout or a wheel.
+"""Where the MJCF models and the suite TOML files are, from a wheel or a checkout.
 
-In a source checkout (editable install included) they are the repository's top-level
-``models/`` and ``tasks/`` folders; an installed wheel carries copies under
-``hacob_mj/_data/``.
+An installed wheel carries them inside the package, as ``hacob_mj/_data/{models,tasks}``
+(setup.py); they are found through ``importlib.resources``, so nothing beside the package
+(a stray ``site-packages/models``, say) can shadow them. A source checkout (editable
+install included) has no ``_data``: there they are the repository's top-level ``models/``
+and ``tasks/``, recognised by the ``pyproject.toml`` of this project beside them.
 """
 from __future__ import annotations
 
+from importlib import resources
 from pathlib import Path
 
 _PKG = Path(__file__).resolve().parent
+_PROJECT = 'name = "hacob-mj"'
+
+
+def _packaged(name: str) -> Path | None:
+    folder = resources.files(__package__) / "_data" / name
+    # a folder on disk (MuJoCo reads files by path), not inside a zip archive
+    return folder if isinstance(folder, Path) and folder.is_dir() else None
+
+
+def _checkout(name: str) -> Path | None:
+    root = _PKG.parent
+    pyproject = root / "pyproject.toml"
+    if pyproject.is_file() and _PROJECT in pyproject.read_text(errors="replace") and (root / name).is_dir():
+        return root / name
+    return None
 
 
 def _data_dir(name: str) -> Path:
-    for candidate in (_PKG.parent / name, _PKG / "_data" / name):
-        if candidate.is_dir():
-            return candidate
-    raise FileNotFoundError(
-        f"cannot find the '{name}' folder: looked in {_PKG.parent / name} (source checkout) "
-        f"and {_PKG / '_data' / name} (installed wheel)"
-    )
+    folder = _packaged(name) or _checkout(name)
+    if folder is None:
+        raise FileNotFoundError(
+            f"cannot find the '{name}' folder: looked in the package's data ({_PKG / '_data' / name}, "
+            f"an installed wheel) and beside a hacob-mj pyproject.toml ({_PKG.parent / name}, a checkout)")
+    return folder
 
 
 def models_dir() -> Path:

@@ -280,7 +280,7 @@ def test_short_hierarchical_trial_end_to_end(tmp_path):
 
 
 def test_suite_arm3d_runs_the_six_conditions_on_this_world():
-    from hacob_mj import registry
-    suite = registry.load_suite("arm3d")
+    from hacob_mj.experiment.suite_file import load_suite
+    suite = load_suite("arm3d")
     assert suite.world == "arm3d_tools" and suite.iterations == 30000
     assert [c.name for c in suite.conditions] == ["F-RmB", "F-RGB", "H-RMB", "H-P-AMB", "H-GR-AMB", "H-P-AMB-CTC"]

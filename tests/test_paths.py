@@ -1,4 +1,5 @@
-"""models/ and tasks/ are found from a source checkout and from a built package (wheel)."""
+"""models/ and tasks/ are found from a source checkout and from a built package (wheel),
+whatever else lies beside the package."""
 import subprocess
 import sys
 from pathlib import Path
@@ -21,7 +22,12 @@ def test_built_package_carries_and_finds_its_data(tmp_path):
     data = tmp_path / "hacob_mj" / "_data"
     assert {p.name for p in (data / "models").iterdir()} >= {"planar_tools.xml", "arm3d_tools.xml"}
     assert {p.stem for p in (data / "tasks").glob("*.toml")} >= {"cogsci2016", "quick", "smoke"}
-    code = ("import hacob_mj.paths as p, hacob_mj.registry as r; "
+    # stray folders of the same names beside the package (as in a site-packages) are not
+    # mistaken for its data
+    for stray in ("models", "tasks"):
+        (tmp_path / stray).mkdir()
+        (tmp_path / stray / "planar_tools.xml").write_text("<not a model/>")
+    code = ("import hacob_mj.paths as p, hacob_mj.experiment.suite_file as r; "
             "print(p.models_dir()); print(p.model_path('planar_tools.xml')); print(r.load_suite('quick').world)")
     out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env={"PYTHONPATH": str(tmp_path)},
                          check=True, capture_output=True, text=True).stdout.split()

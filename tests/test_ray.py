@@ -10,13 +10,14 @@ ray = pytest.importorskip("ray")
 
 from hacob_mj.experiment import log as trial_log  # noqa: E402
 from hacob_mj.experiment import suite as S  # noqa: E402
-from hacob_mj.registry import load_suite  # noqa: E402
+from hacob_mj.experiment.worker import learner_trial  # noqa: E402
+from hacob_mj.experiment.suite_file import load_suite  # noqa: E402
 
 
 def learner_unless_seed_2(task, on_progress):
     if task.seed == 2:
         raise RuntimeError("seed 2 fails on purpose")
-    return S.learner_trial(task, on_progress)
+    return learner_trial(task, on_progress)
 
 
 SUITE = '''world = "planar_tools_kinematic"

@@ -8,9 +8,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from hacob_mj import THREAD_VARS
 from hacob_mj.experiment import log as trial_log
 from hacob_mj.experiment import suite as S
-from hacob_mj.registry import Suite, SuiteCondition
+from hacob_mj.experiment.lock import exclusive_lock
+from hacob_mj.experiment.plan import inspect_trial, plan
+from hacob_mj.experiment.pool import single_thread_blas
+from hacob_mj.experiment.suite_file import Suite, SuiteCondition
 
 
 # --- a fake trial function: the orchestration is tested without the learner's cost ------
@@ -56,24 +60,24 @@ def files(out):
 
 
 def test_plan_is_seed_major_with_folders_per_label():
-    tasks = S.plan(make_suite(), fake_config)
+    tasks = plan(make_suite(), fake_config)
     assert [t.relpath for t in tasks[:4]] == ["A/trial-0.npz", "B/trial-0.npz", "A/trial-1.npz", "B/trial-1.npz"]
     assert all(t.episodes == 25 for t in tasks) and tasks[1].config == {"name": "F-RmB", "bootstrap": 5}
 
 
 def test_inspect_missing_done_broken_conflict(tmp_path):
-    task = S.plan(make_suite(), fake_config)[0]
-    assert S.inspect_trial(task, tmp_path)[0] == "missing"
+    task = plan(make_suite(), fake_config)[0]
+    assert inspect_trial(task, tmp_path)[0] == "missing"
     path = fake_trial(task, lambda n: None).save(tmp_path / task.relpath)
-    assert S.inspect_trial(task, tmp_path) == ("done", "")
-    other = S.plan(make_suite(iterations=21), fake_config)[0]
-    state, why = S.inspect_trial(other, tmp_path)
+    assert inspect_trial(task, tmp_path) == ("done", "")
+    other = plan(make_suite(iterations=21), fake_config)[0]
+    state, why = inspect_trial(other, tmp_path)
     assert state == "conflict" and "iterations" in why
-    other = S.plan(make_suite(conditions=(("A", "H-RMB", {"k": 3}),)), fake_config)[0]
-    state, why = S.inspect_trial(other, tmp_path)
+    other = plan(make_suite(conditions=(("A", "H-RMB", {"k": 3}),)), fake_config)[0]
+    state, why = inspect_trial(other, tmp_path)
     assert state == "conflict" and "config" in why
     path.write_bytes(path.read_bytes()[:-100])
-    assert S.inspect_trial(task, tmp_path)[0] == "broken"
+    assert inspect_trial(task, tmp_path)[0] == "broken"
 
 
 def test_run_then_rerun_skips_everything(tmp_path):
@@ -142,15 +146,15 @@ def test_a_failing_trial_and_a_dying_worker_do_not_stop_the_others(tmp_path):
 
 
 def test_one_run_at_a_time_per_folder(tmp_path):
-    with S.exclusive_lock(tmp_path):
+    with exclusive_lock(tmp_path):
         with pytest.raises(ValueError, match="another hacob-mj run"):
             run(make_suite(), tmp_path)
 
 
 def test_workers_get_one_blas_thread(tmp_path, monkeypatch):
     monkeypatch.setenv("OMP_NUM_THREADS", "8")
-    with S.single_thread_blas():
-        assert all(os.environ[v] == "1" for v in S.BLAS_VARS)
+    with single_thread_blas():
+        assert all(os.environ[v] == "1" for v in THREAD_VARS)
     assert os.environ["OMP_NUM_THREADS"] == "8"
 
 
@@ -192,7 +196,7 @@ conditions = ["F-RGB", "H-RMB", "H-P-AMB", "H-P-AMB-CTC",
 
 
 def real_suite(tmp_path, iterations=150, trials=2):
-    from hacob_mj.registry import load_suite
+    from hacob_mj.experiment.suite_file import load_suite
     path = tmp_path / "real.toml"
     path.write_text(REAL.format(iterations=iterations, trials=trials))
     return path, load_suite(path)

@@ -37,7 +37,7 @@ def _conditions() -> tuple[list[tuple[str, str]], str]:
 
 def main(args) -> int:
     from .. import envs
-    from ..registry import load_suite, suite_names
+    from ..experiment.suite_file import load_suite, suite_names
 
     print("worlds:")
     for name, text in envs.describe().items():

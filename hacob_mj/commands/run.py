@@ -46,8 +46,9 @@ def _report(out: Path, files: list[Path]) -> int:
 
 
 def main(args) -> int:
-    from ..experiment.suite import available_cores, run_suite
-    from ..registry import load_suite
+    from ..experiment.pool import available_cores
+    from ..experiment.suite import run_suite
+    from ..experiment.suite_file import load_suite
 
     if args.address and args.executor != "ray":
         raise ValueError("--address is for --executor ray")

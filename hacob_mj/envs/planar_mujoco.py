@@ -14,24 +14,16 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import mujoco
 import numpy as np
 
 from ..paths import model_path
 from . import planar_spec as P
 from .mujoco_rules import PLANAR_RULES, RuleConfig
-from .mujoco_world import SUBSTEPS_NUMERIC, SimulationError, check_warnings, substeps_of  # noqa: F401 (re-exported)
 from .mujoco_world import MujocoToolWorld
-from .mujoco_world import actuator_map as _actuator_map
 
 MODEL_FILE = "planar_tools.xml"
 # actuator name -> index of the command (3 joints + gripper) it receives
 ACTUATOR_COMMANDS = {"joint1": 0, "joint2": 1, "joint3": 2, "gripper": 3, "gripper_right": 3}
-
-
-def actuator_map(model: mujoco.MjModel, commands: dict[str, int] = ACTUATOR_COMMANDS) -> np.ndarray:
-    """For each actuator of the model (in order), the index of its command (planar default)."""
-    return _actuator_map(model, commands)
 
 
 class MujocoPlanarWorld(MujocoToolWorld):

@@ -35,7 +35,8 @@ from ..dmp import N_STEPS
 from ..paths import model_path
 from . import planar_spec as P
 from .mujoco_rules import PLANAR_RULES, RuleConfig, ToolRules
-from .planar_mujoco import MODEL_FILE, actuator_map, substeps_of
+from .mujoco_world import actuator_map, substeps_of
+from .planar_mujoco import ACTUATOR_COMMANDS, MODEL_FILE
 
 N_COMMANDS = 4
 
@@ -70,7 +71,7 @@ class PlanarToolsTask(base.Task):
         model, data = physics.model.ptr, physics.data.ptr
         if self._rules is None or self._rules.data is not data or self._rules.model is not model:
             self._rules = ToolRules(model, data, self._config)
-            self._command_of_actuator = actuator_map(model)
+            self._command_of_actuator = actuator_map(model, ACTUATOR_COMMANDS)
         return self._rules
 
     # ------------------------------------------------------------------ dm_control API

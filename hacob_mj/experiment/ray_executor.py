@@ -1,6 +1,6 @@
 """The same trials as Ray tasks, on an existing cluster (``address``) or a local Ray.
 
-Each task runs ``suite.execute`` on whichever node Ray picks and writes its trial file
+Each task runs ``worker.execute`` on whichever node Ray picks and writes its trial file
 straight into the output folder, which must therefore be the same path on every node (a
 shared filesystem; a task that cannot see it fails with a message saying so). The driver
 keeps the manifest and the progress bar, as with the process pool. Ray is optional:
@@ -8,10 +8,11 @@ keeps the manifest and the progress bar, as with the process pool. Ray is option
 """
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
-from .suite import BLAS_VARS, DEFAULT_TRIAL, PROGRESS_INTERVAL_S, TrialTask, execute
+from .. import THREAD_VARS
+from .plan import TrialTask
+from .worker import DEFAULT_TRIAL, ProgressBatcher, execute
 
 POLL_S = 0.5
 
@@ -25,16 +26,7 @@ def _import_ray():
 
 
 def _remote_trial(task: TrialTask, out_dir: str, trial_ref: str, sink) -> dict:
-    state = {"pending": 0, "last": time.monotonic()}
-
-    def on_progress(n: int) -> None:
-        state["pending"] += int(n)
-        now = time.monotonic()
-        if now - state["last"] >= PROGRESS_INTERVAL_S:
-            sink.add.remote(task.relpath, state["pending"])
-            state["pending"], state["last"] = 0, now
-
-    return execute(task, out_dir, trial_ref, on_progress)
+    return execute(task, out_dir, trial_ref, ProgressBatcher(lambda n: sink.add.remote(task.relpath, n)))
 
 
 class _ProgressSink:
@@ -59,7 +51,7 @@ def run_ray(tasks: list[TrialTask], out_dir: Path, events, *, address: str | Non
     ray = _import_ray()
     started_here = False
     if not ray.is_initialized():
-        env = {"env_vars": {var: "1" for var in BLAS_VARS}}
+        env = {"env_vars": {var: "1" for var in THREAD_VARS}}
         if address:
             ray.init(address=address, runtime_env=env)
         else:

@@ -3,7 +3,7 @@ import re
 
 import pytest
 
-from hacob_mj import registry
+from hacob_mj.experiment import suite_file
 from hacob_mj.agent.conditions import CONDITIONS
 from hacob_mj.paths import tasks_dir
 
@@ -20,13 +20,13 @@ BASE = 'world = "planar_tools_kinematic"\niterations = 50\ntrials = 2\n'
 
 
 def test_shipped_suites():
-    assert {"cogsci2016", "quick", "smoke"} <= set(registry.suite_names())
-    paper = registry.load_suite("cogsci2016")
+    assert {"cogsci2016", "quick", "smoke"} <= set(suite_file.suite_names())
+    paper = suite_file.load_suite("cogsci2016")
     assert (paper.world, paper.iterations, paper.seeds) == ("planar_tools", 100_000, tuple(range(100)))
     assert [c.name for c in paper.conditions] == SIX == [c.label for c in paper.conditions]
-    quick = registry.load_suite("quick")
+    quick = suite_file.load_suite("quick")
     assert (quick.iterations, len(quick.seeds), [c.name for c in quick.conditions]) == (5000, 2, SIX)
-    smoke = registry.load_suite("smoke")
+    smoke = suite_file.load_suite("smoke")
     assert len(smoke.seeds) == 1 and smoke.iterations <= 1000 and [c.name for c in smoke.conditions] == SIX
     assert paper.path == tasks_dir() / "cogsci2016.toml"
 
@@ -43,7 +43,7 @@ conditions = [
   { name = "H-P-AMB", label = "H-P-AMB-k5", overrides = { k = 5, epsilon = 0.2 } },
 ]
 ''')
-    s = registry.load_suite(str(path))
+    s = suite_file.load_suite(str(path))
     assert s.name == "mine" and s.description.startswith("sensitivity")
     assert s.seeds == (3, 0, 11) and s.seeds_explicit
     assert [(c.label, c.name, c.overrides) for c in s.conditions] == [
@@ -60,7 +60,7 @@ conditions = [
 def test_array_of_tables_form_and_counted_trials(tmp_path):
     path = write(tmp_path, BASE + '[[conditions]]\nname = "H-RMB"\n[[conditions]]\nname = "H-RMB"\n'
                  'label = "H-RMB-noisy"\noverrides = { noise_ratio = 0.05 }\n')
-    s = registry.load_suite(path)
+    s = suite_file.load_suite(path)
     assert [c.label for c in s.conditions] == ["H-RMB", "H-RMB-noisy"]
     assert s.seeds == (0, 1) and s.with_trials(5).seeds == tuple(range(5))
 
@@ -97,7 +97,7 @@ def test_array_of_tables_form_and_counted_trials(tmp_path):
 def test_every_error_names_the_file_and_the_key(tmp_path, body, key, problem):
     path = write(tmp_path, body)
     with pytest.raises(ValueError) as info:
-        registry.load_suite(path)
+        suite_file.load_suite(path)
     message = str(info.value)
     assert message.startswith(str(path)), message
     if key is not None:
@@ -115,15 +115,15 @@ def test_an_override_valid_alone_but_not_together_names_the_table(tmp_path):
 
     path = write(tmp_path, BASE + 'conditions = [{ name = "H-RMB", overrides = { a = 1, b = 2 } }]\n')
     with pytest.raises(ValueError, match=r"conditions\[0\]\.overrides: a and b cannot"):
-        registry.load_suite(path, check_condition=check)
+        suite_file.load_suite(path, check_condition=check)
     assert calls == [{"a": 1, "b": 2}, {"a": 1}, {"b": 2}]
 
 
 def test_unknown_suite_name_and_missing_path(tmp_path):
     with pytest.raises(KeyError, match="unknown suite 'nope'.*quick"):
-        registry.load_suite("nope")
+        suite_file.load_suite("nope")
     with pytest.raises(FileNotFoundError, match="absent.toml"):
-        registry.load_suite(str(tmp_path / "absent.toml"))
+        suite_file.load_suite(str(tmp_path / "absent.toml"))
 
 
 def test_conditions_named_by_the_learner():

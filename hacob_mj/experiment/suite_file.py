@@ -1,4 +1,4 @@
-"""Suites: declarative TOML files that say which world, which conditions, which seeds and
+"""The suite loader: declarative TOML files that say which world, which conditions, which seeds and
 how many iterations (DESIGN.md section 2, ``tasks/``).
 
 A suite is named by the stem of a file in ``tasks/`` (``quick`` -> ``tasks/quick.toml``) or
@@ -28,8 +28,8 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Callable
 
-from . import envs
-from .paths import tasks_dir
+from .. import envs
+from ..paths import tasks_dir
 
 TOP_KEYS = ("description", "world", "iterations", "trials", "conditions")
 CONDITION_KEYS = ("name", "label", "overrides")
@@ -108,12 +108,12 @@ def resolve(source: str | Path) -> Path:
 
 
 def _default_condition_check(name: str, overrides: dict) -> None:
-    from .agent.conditions import make_condition
+    from ..agent.conditions import make_condition
     make_condition(name, overrides)
 
 
 def _condition_names() -> list[str]:
-    from .agent.conditions import CONDITIONS
+    from ..agent.conditions import CONDITIONS
     return list(CONDITIONS)
 
 

@@ -1,0 +1,93 @@
+"""Planning a suite and resuming it: its (condition, seed) trials, and which of them the
+output folder already holds.
+
+Resume relies only on the trial files, never on the manifest: a trial is done when its
+file is complete (``log.load`` reads it) and its meta says it is the planned trial (world,
+condition, label, seed, iterations, configuration). A complete file of a *different* plan
+(say, other iterations) is a 'conflict', for the caller to refuse or overwrite. Files are
+only ever written whole (temp + rename, see atomic.py), so a killed run leaves complete
+trials or no file, plus temporaries that ``clean_stale_temporaries`` removes.
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+from . import log as trial_log
+from .suite_file import Suite
+
+
+@dataclass(frozen=True)
+class TrialTask:
+    """One planned trial: everything a worker needs, and nothing else."""
+    label: str
+    condition: str
+    overrides: dict[str, Any]
+    world: str
+    seed: int
+    iterations: int
+    episodes: int          # bootstrap + iterations: the rows of the trial log
+    config: dict[str, Any] = field(default_factory=dict)  # the condition's full parameters
+
+    @property
+    def relpath(self) -> str:
+        return f"{self.label}/trial-{self.seed}.npz"
+
+
+def planned_config(condition: str, overrides: dict) -> dict:
+    """The full configuration the learner will record in the trial's meta."""
+    from ..agent.conditions import make_condition
+    return make_condition(condition, dict(overrides)).as_dict()
+
+
+def plan(suite: Suite, config_of: Callable[[str, dict], dict] = planned_config) -> list[TrialTask]:
+    """Every (condition, seed) trial of the suite, seed-major so that a partial run has
+    trials of every condition."""
+    configs = {c.label: config_of(c.name, c.overrides) for c in suite.conditions}
+    tasks = []
+    for seed in suite.seeds:
+        for c in suite.conditions:
+            config = configs[c.label]
+            bootstrap = int(config.get("bootstrap", 0))
+            tasks.append(TrialTask(label=c.label, condition=c.name, overrides=dict(c.overrides),
+                                   world=suite.world, seed=seed, iterations=suite.iterations,
+                                   episodes=bootstrap + suite.iterations, config=config))
+    return tasks
+
+
+def _canonical(obj) -> str:
+    return json.dumps(obj, sort_keys=True)
+
+
+def inspect_trial(task: TrialTask, out_dir: Path) -> tuple[str, str]:
+    """('done' | 'missing' | 'broken' | 'conflict', why). 'conflict' is a complete trial of
+    another plan."""
+    path = Path(out_dir) / task.relpath
+    if not path.exists():
+        return "missing", ""
+    try:
+        meta = trial_log.load(path).meta
+    except (ValueError, FileNotFoundError) as err:
+        return "broken", str(err)
+    planned = {"env": task.world, "condition": task.condition, "label": task.label,
+               "seed": task.seed, "iterations": task.iterations, "config": task.config}
+    for key, want in planned.items():
+        have = meta.get(key, meta.get("condition")) if key == "label" else meta.get(key)
+        if _canonical(have) != _canonical(want):
+            return "conflict", f"{path}: its {key} is {_canonical(have)[:200]}, planned {_canonical(want)[:200]}"
+    return "done", ""
+
+
+def clean_stale_temporaries(out_dir: Path, labels) -> list[Path]:
+    """Remove the temporary files (``.<name>.*.tmp``, see atomic.py) that a killed run left."""
+    removed = []
+    for folder in [out_dir, *(out_dir / label for label in labels)]:
+        if not folder.is_dir():
+            continue
+        for tmp in folder.glob(".*.tmp"):
+            if tmp.is_file():
+                tmp.unlink()
+                removed.append(tmp)
+    return removed
