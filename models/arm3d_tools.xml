@@ -23,7 +23,7 @@
   Physics as in planar_tools.xml (see there why): h = 0.04 / 3 s, 3 substeps per control
   step (0.04 s, the DMP dt), Euler with explicit gains, deadbeat servos kp = A / h^2,
   kv = A / h with armature A (1 per arm joint, 0.01 per finger) and light links, deadbeat
-  welds (solref -1/h^2 -1/h). The free bodies get explicit, isotropic inertias so that
+  welds (solref -1/h^2 -1/h), checked at load (hacob_mj/envs/deadbeat.py). The free bodies get explicit, isotropic inertias so that
   the rotation about a stick's own axis is not nearly massless.
   No contacts (the reference has none; the arm may pass through the table) and no gravity:
   the rules say a released stick stays where it is and the ball stays where it is until a

@@ -29,7 +29,9 @@
   A (1 + eps) with eps ~ 1e-3 and the error still shrinks ~30x per substep. Welds use
   direct stiffness/damping (negative solref) k = 1/h^2, b = 1/h with impedance 0.9999:
   deadbeat too. Measured against the kinematic model: hand samples within ~1e-5, magnets
-  within ~2e-4 (tests/test_fidelity.py). No warm start (the solve is one Newton step) and no
+  within ~2e-4 (tests/test_fidelity.py). The world checks these relations when it loads
+  this file (hacob_mj/envs/deadbeat.py): change the timestep or an armature and the gains
+  must follow, or loading fails naming the numbers needed. No warm start (the solve is one Newton step) and no
   island discovery (one island): both measured slightly faster.
   No gravity, no contacts (contype = conaffinity = 0 and the contact flag off).
 -->

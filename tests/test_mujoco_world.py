@@ -115,13 +115,62 @@ def test_out_of_range_motor_input_is_clipped(world):
 
 def test_instability_raises_naming_episode_and_warning(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)     # MuJoCo writes its warnings to ./MUJOCO_LOG.TXT
-    # ten times the timestep with the same explicit gains: the deadbeat servos diverge
-    path = modified_mjcf(tmp_path, lambda t: re.sub(r'timestep="[^"]*"', 'timestep="0.13333333333333333"', t, count=1))
-    unstable = MujocoPlanarWorld(xml_path=path)
+    # ten times the timestep with the same explicit gains, behind the load check's back:
+    # the deadbeat servos diverge
+    unstable = MujocoPlanarWorld()
+    unstable.model.opt.timestep *= 10
     M = np.random.default_rng(5).uniform(-1, 1, (2, 12))
     with pytest.raises(SimulationError, match=r"episode 0: MuJoCo warning mjWARN_BAD") as err:
         unstable.execute_batch(M)
     assert isinstance(err.value, RuntimeError)
+
+
+@pytest.mark.parametrize("edit,match", [
+    # the armature without the gains (every episode would fail) ...
+    (lambda t: t.replace('armature="1" range', 'armature="0.5" range'),
+     r"actuator 'joint1'.*armature 0.5.*kp = armature / timestep\^2 = 2812.5 and kv = armature / timestep = 37.5"),
+    # ... or the timestep without them
+    (lambda t: re.sub(r'timestep="[^"]*"', 'timestep="0.01"', t, count=1),
+     r"actuator 'joint1'.*timestep 0.01 needs kp = armature / timestep\^2 = 10000 and kv = armature / timestep = 100"),
+    # an arm servo whose command is no longer pi * q
+    (lambda t: t.replace('gainprm="17671.458676442588"', 'gainprm="5625"'), r"actuator 'joint1'.*pi \* kp"),
+    # a soft weld
+    (lambda t: t.replace('<equality solref="-5625 -75"', '<equality solref="-1000 -75"'),
+     r"weld 'grasp1'.*-5625 -75"),
+    # sticks and ball 10 times heavier: magnets 1.6e-3 off the kinematic model
+    (lambda t: re.sub(r'(name="(?:stick|handle|magnet)[12]"[^>]*?|name="ball" type="sphere"[^>]*?)mass="([0-9.]+)"',
+                      lambda m: f'{m.group(1)}mass="{10 * float(m.group(2))!r}"', t),
+     r"joint 'joint1' carries 0.0103 of its armature"),
+])
+def test_physics_that_would_break_silently_is_refused_at_load(tmp_path, edit, match):
+    with pytest.raises(ValueError, match=match):
+        MujocoPlanarWorld(xml_path=modified_mjcf(tmp_path, edit))
+
+
+def test_the_shipped_models_pass_the_load_check_with_room():
+    from hacob_mj.envs.deadbeat import MAX_EXTRA_INERTIA, extra_inertia
+    for name in ("planar_tools", "arm3d_tools"):
+        world = envs.load(name)
+        assert 0 < max(extra_inertia(world.model, world.data, world.rules).values()) < 0.5 * MAX_EXTRA_INERTIA
+
+
+def test_one_model_serves_one_simulation(world):
+    # rules on a second MjData of the same model would rewrite the first's weld poses
+    with pytest.raises(ValueError, match="already has tool rules running on another MjData"):
+        ToolRules(world.model, mujoco.MjData(world.model))
+    from hacob_mj.envs.planar_task import make_environment
+    env = make_environment()
+    env.reset()
+    with pytest.raises(ValueError, match="share_model=False"):
+        env.task.rules(env.physics.copy(share_model=True))
+    assert env.task.rules(env.physics.copy(share_model=False)) is not None
+
+
+def test_a_world_runs_one_episode_at_a_time(world):
+    # an episode started while another runs (here from on_step; from another thread alike)
+    with pytest.raises(RuntimeError, match="already running an episode"):
+        world.run_episode(np.zeros(12), on_step=lambda t, model, data: world.execute(np.zeros(12)))
+    np.testing.assert_array_equal(world.execute(np.zeros(12)), envs.load("planar_tools").execute(np.zeros(12)))
 
 
 def test_longer_stick_in_the_mjcf_changes_the_outcome(tmp_path, world):

@@ -23,10 +23,16 @@ Within one control step the order is the kinematic model's (``kinematic.simulate
 The rules know only names and thresholds (``RuleConfig``); distances are 3-D. Placing a
 stick and stopping a released one are methods a subclass may override (the planar
 versions rotate about z and translate; a 3-D world with free joints overrides them).
+
+A weld is switched on holding the bodies as they are, and MuJoCo keeps that relative pose
+in the *model* (``eq_data``): per-episode state in the MjModel. So one MjModel serves one
+simulation: rules built on a model that already has rules on another MjData (a
+``physics.copy(share_model=True)``, say) are refused; give each simulation its own model.
 """
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass
 from math import dist
 
@@ -69,6 +75,24 @@ PLANAR_RULES = RuleConfig(
 )
 
 
+# MjModel -> (a weak reference to) the MjData whose rules write its eq_data
+_SIMULATION_OF_MODEL: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def claim_model(model: mujoco.MjModel, data: mujoco.MjData) -> None:
+    """Make ``data`` the one simulation whose rules may write ``model.eq_data``; ValueError
+    if another MjData still alive holds it."""
+    held = _SIMULATION_OF_MODEL.get(model)
+    other = held() if held is not None else None
+    if other is not None and other is not data:
+        raise ValueError(
+            "this MjModel already has tool rules running on another MjData: the rules write each "
+            "episode's weld poses into model.eq_data, so simulations sharing a model would move each "
+            "other's welds; give each its own model (copy.copy(model), physics.copy(share_model=False), "
+            "or one world per thread)")
+    _SIMULATION_OF_MODEL[model] = weakref.ref(data)
+
+
 def _id(model, objtype, name: str, what: str) -> int:
     i = mujoco.mj_name2id(model, objtype, name)
     if i < 0:
@@ -91,6 +115,7 @@ class ToolRules:
     """
 
     def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, config: RuleConfig = PLANAR_RULES):
+        claim_model(model, data)
         self.model, self.data, self.config = model, data, config
         self.gripper_site = _id(model, mujoco.mjtObj.mjOBJ_SITE, config.gripper_site, "site")
         self.gripper_body = int(model.site_bodyid[self.gripper_site])

@@ -16,6 +16,8 @@ inspection; its ``outcome`` is filled by the same ``_sample``/``_final`` code as
 """
 from __future__ import annotations
 
+import contextlib
+import threading
 from pathlib import Path
 
 import mujoco
@@ -24,6 +26,7 @@ import numpy as np
 from ..dmp import N_STEPS, check_motor, commands as dmp_commands
 from .base import World
 from .mujoco_rules import RuleConfig, ToolRules
+from .deadbeat import check_model
 from .layout import OutcomeLayout
 from .spec import WorldSpec
 
@@ -93,6 +96,9 @@ class MujocoToolWorld(World):
         self.data = mujoco.MjData(self.model)
         self.rules = rules_class(self.model, self.data, rules)
         self.substeps = substeps_of(self.model)
+        self.reset()
+        check_model(self.model, self.data, self.rules, str(self.xml_path))
+        self._running = threading.Lock()     # one episode at a time: the world is one simulation
         self.command_of_actuator = actuator_map(self.model, commands)
         self.n_dmps = int(max(commands.values())) + 1
         if spec.motor_dim != 3 * self.n_dmps:
@@ -183,12 +189,24 @@ class MujocoToolWorld(World):
         self._final(out)
         check_warnings(data, episode)
 
+    @contextlib.contextmanager
+    def _exclusive(self):
+        """The world's simulation, for one caller at a time (RuntimeError otherwise)."""
+        if not self._running.acquire(blocking=False):
+            raise RuntimeError(f"world {self.name!r} is already running an episode (another thread, or "
+                               "on_step): a world is one simulation; give each thread its own world")
+        try:
+            yield
+        finally:
+            self._running.release()
+
     def _execute_batch(self, M: np.ndarray) -> np.ndarray:
         traj = dmp_commands(M, self.n_dmps)          # (n, 50, d)
         ctrl = np.ascontiguousarray(traj[:, :, self.command_of_actuator])       # (n, 50, nu)
         out = np.empty((M.shape[0], self.sensory_dim))
-        for e in range(M.shape[0]):
-            self._episode(ctrl[e], out[e], e)
+        with self._exclusive():
+            for e in range(M.shape[0]):
+                self._episode(ctrl[e], out[e], e)
         self._finish_batch(out)
         return out
 
@@ -239,7 +257,8 @@ class MujocoToolWorld(World):
                 on_step(t, model, data)
 
         out = np.empty((1, self.sensory_dim))
-        self._episode(cmd[:, self.command_of_actuator], out[0], 0, on_step=record)   # from rest
+        with self._exclusive():
+            self._episode(cmd[:, self.command_of_actuator], out[0], 0, on_step=record)   # from rest
         self._finish_batch(out)
         rec["outcome"] = np.clip(out[0], self.spec.sensory_low, self.spec.sensory_high)
         return rec
