@@ -125,3 +125,29 @@ def test_analyze_real_trials_of_all_six_conditions(tmp_path):
     assert flat["object"]["median"] >= 1
     assert len(report["notes"]) == 1 and "not comparable" in report["notes"][0]   # only: short trials
     assert "not comparable" in (tmp_path / "report.md").read_text()
+
+
+def test_a_valid_short_trial_is_called_too_short(tmp_path, capsys):
+    """Not 'unreadable or incomplete': the file is fine, the measures need 200 episodes."""
+    import hacob_mj
+
+    hacob_mj.run_trial("planar_tools_kinematic", "H-RMB", 30, 0).save(tmp_path / "short" / "trial-0.npz")
+    assert cli.main(["analyze", str(tmp_path / "short")]) == 2
+    err = capsys.readouterr().err
+    assert "trial-0.npz: too short to analyse: 130 episodes, the measures need at least 200" in err
+    # the shortest trial the measures take
+    hacob_mj.run_trial("planar_tools_kinematic", "H-RMB", 100, 0).save(tmp_path / "ok" / "trial-0.npz")
+    assert analyze(tmp_path / "ok")["conditions"]["H-RMB"]["trials"] == 1
+
+
+def test_a_measure_that_breaks_on_a_good_trial_is_not_reported_as_a_bad_file(tmp_path, monkeypatch):
+    from hacob_mj.analysis import trials
+
+    write_suite(tmp_path, ("H-RMB",), seeds=(0,), n=2100)
+
+    def broken(*args):
+        raise ValueError("a bug in a measure")
+
+    monkeypatch.setattr(trials, "criteria", broken)
+    with pytest.raises(ValueError, match="^a bug in a measure$"):
+        analyze(tmp_path, skip_bad=True)

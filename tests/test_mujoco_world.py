@@ -8,7 +8,7 @@ import pytest
 from hacob_mj import envs
 from hacob_mj.envs import planar_spec as P
 from hacob_mj.envs.mujoco_rules import PLANAR_RULES, RuleConfig, StickNames, ToolRules
-from hacob_mj.envs.mujoco_world import SimulationError
+from hacob_mj.envs.base import SimulationError
 from hacob_mj.envs.planar_mujoco import MujocoPlanarWorld
 from hacob_mj.paths import model_path
 from records import layout_values

@@ -16,13 +16,20 @@ import numpy as np
 from .. import envs
 from ..experiment import log as trial_log
 from .abrupt import trial_abrupt_changes
-from .behaviour import OBJECT, behaviour, behaviour_curves, late_percentages
+from .behaviour import BIN, OBJECT, behaviour, behaviour_curves, late_percentages
 from .exploration import exploration_curves
 from .tools import interests_over_time, tool_choice_map
 from .waves import criteria
 
 PATTERN = "trial-*.npz"
 CURVE_POINTS = 101   # exploration-vs-iterations checkpoints (0 %, 1 %, .., 100 % of episodes)
+MIN_EPISODES = 2 * BIN   # the waves rule needs two points of the behaviour curves
+
+
+class UnusableTrial(ValueError):
+    """A readable trial file the measures cannot use (too short, unknown world, outcomes
+    of another shape): the report names it. Any other error while measuring is a bug and
+    is not caught."""
 
 
 @dataclass
@@ -59,11 +66,17 @@ def summarize(log: trial_log.TrialLog, path: Path, keep_detail: bool = False) ->
     meta = log.meta
     for key in ("env", "condition"):
         if key not in meta:
-            raise ValueError(f"{path}: trial meta has no {key!r}")
-    spec = envs.spec(meta["env"])
+            raise UnusableTrial(f"{path}: trial meta has no {key!r}")
+    try:
+        spec = envs.spec(meta["env"])
+    except KeyError as err:
+        raise UnusableTrial(f"{path}: {err.args[0]}") from None
     s = np.asarray(log.s)
     if s.ndim != 2 or s.shape[1] != spec.sensory_dim:
-        raise ValueError(f"{path}: outcomes have shape {s.shape}, world {spec.name!r} has {spec.sensory_dim} dims")
+        raise UnusableTrial(f"{path}: outcomes have shape {s.shape}, world {spec.name!r} has {spec.sensory_dim} dims")
+    if log.n < MIN_EPISODES:
+        raise UnusableTrial(f"{path}: too short to analyse: {log.n} episodes, the measures need at least "
+                            f"{MIN_EPISODES} (two bins of {BIN} for the behaviour curves)")
     codes = behaviour(s, spec.behaviour)
     centres, pct = behaviour_curves(codes)
     iterations = int(meta.get("iterations", log.n))
@@ -97,17 +110,22 @@ def _detail_rank(s: TrialSummary) -> tuple:
 def load_summaries(files: list[Path], skip_bad: bool = False) -> tuple[list[TrialSummary], list[str]]:
     """Summaries of the readable trials and the names of the others (with why).
 
-    Unless ``skip_bad``, any unreadable or incomplete file is an error naming all of them.
+    Unless ``skip_bad``, any unreadable, incomplete or unusable file (``UnusableTrial``:
+    too short, say) is an error naming all of them.
     """
     summaries: list[TrialSummary] = []
     bad: list[str] = []
     best: dict[str, TrialSummary] = {}
     for path in files:
         try:
-            summary = summarize(trial_log.load(path), path, keep_detail=True)
-        except (ValueError, KeyError) as err:
-            msg = str(err.args[0] if err.args else err)
-            bad.append(msg if str(path) in msg else f"{path}: {msg}")
+            log = trial_log.load(path)          # ValueError naming the file: not a whole trial log
+        except ValueError as err:
+            bad.append(str(err))
+            continue
+        try:
+            summary = summarize(log, path, keep_detail=True)
+        except UnusableTrial as err:            # any other error of a measure is a bug: raised
+            bad.append(str(err))
             continue
         held = best.get(summary.condition)
         if held is None or _detail_rank(summary) < _detail_rank(held):
@@ -118,7 +136,8 @@ def load_summaries(files: list[Path], skip_bad: bool = False) -> tuple[list[Tria
             summary.detail = {}
         summaries.append(summary)
     if bad and not skip_bad:
-        raise ValueError(f"{len(bad)} trial file(s) unreadable or incomplete:\n  " + "\n  ".join(bad))
+        raise ValueError(f"{len(bad)} trial file(s) cannot be analysed (unreadable, incomplete or too short):\n  "
+                         + "\n  ".join(bad))
     return summaries, bad
 
 

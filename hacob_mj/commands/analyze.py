@@ -17,6 +17,8 @@ def main(args) -> int:
     from ..analysis.report import analyze
     from pathlib import Path
 
+    if args.out and Path(args.out).exists() and not Path(args.out).is_dir():
+        raise ValueError(f"--out {args.out} is a file; the report goes into a folder")
     report = analyze(args.run_dir, args.out, skip_bad=args.skip_bad)
     out = Path(args.out or args.run_dir)
     print(f"{'condition':<14} {'trials':>6} {'waves':>6} {'abrupt':>7}  late hand/stick/object %")

@@ -64,7 +64,10 @@ def _episode_source(args):
     if args.motor is not None:
         if args.iteration is not None or args.event is not None:
             raise ValueError("--iteration and --event go with --trial, not --motor")
-        return args.world or "planar_tools", np.asarray(args.motor, dtype=float), "the given motor vector", None
+        m = np.asarray(args.motor, dtype=float)
+        if not np.isfinite(m).all():
+            raise ValueError(f"--motor values must be finite (the world refuses NaN and inf); got {args.motor}")
+        return args.world or "planar_tools", m, "the given motor vector", None
     from .. import envs
     from ..experiment import log as trial_log
     from ..render.replay import behaviour_name, check_iteration, find_event
@@ -100,6 +103,8 @@ def main(args) -> int:
         raise ValueError("--steps and --ghosts are for a .png filmstrip; a video shows every step")
     if out.suffix.lower() == ".mp4" and (args.width % 2 or args.height % 2):
         raise ValueError(f"an .mp4 (H.264) needs an even width and height; got {args.width}x{args.height}")
+    from ..experiment.atomic import check_writable
+    check_writable(out, "--out")
     try:
         backend = ensure_backend()     # first: before anything can import mujoco
         world_name, m, what, logged = _episode_source(args)

@@ -34,7 +34,11 @@ def add_parser(sub) -> None:
 
 
 def main(args) -> int:
+    from ..experiment.atomic import check_writable
+    from ..experiment.log import timing_path
     from ..experiment.trial import run_trial
+    check_writable(args.out, "--out")        # before the trial, not after it
+    check_writable(timing_path(args.out), "--out's timing file")
     trial = run_trial(args.env, args.condition, args.iterations, args.seed,
                       overrides=parse_set(args.set), progress=not args.no_progress)
     path = trial.save(args.out)

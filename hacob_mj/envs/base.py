@@ -12,6 +12,10 @@ from ..dmp import check_motor
 from .spec import WorldSpec
 
 
+class SimulationError(RuntimeError):
+    """The simulator reported an instability during an episode: its outcome is refused."""
+
+
 class World:
     spec: WorldSpec
 

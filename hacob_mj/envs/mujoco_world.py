@@ -24,17 +24,13 @@ import mujoco
 import numpy as np
 
 from ..dmp import N_STEPS, check_motor, commands as dmp_commands
-from .base import World
+from .base import SimulationError, World
 from .mujoco_rules import RuleConfig, ToolRules
 from .deadbeat import check_model
 from .layout import OutcomeLayout
 from .spec import WorldSpec
 
 SUBSTEPS_NUMERIC = "hacob_substeps"
-
-
-class SimulationError(RuntimeError):
-    """MuJoCo reported an instability or warning during an episode."""
 
 
 def substeps_of(model: mujoco.MjModel) -> int:

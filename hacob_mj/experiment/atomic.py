@@ -38,6 +38,23 @@ def write_atomic(path: str | os.PathLike, write: Callable[[IO[bytes]], None]) ->
     return path
 
 
+def check_writable(path: str | os.PathLike, what: str = "output") -> Path:
+    """Raise ValueError, before any long work, if ``write_atomic`` could not write a file at
+    ``path``: it is a folder, a parent is a file, or the nearest existing folder is not
+    writable. (A missing folder is fine: write_atomic creates it.)"""
+    path = Path(path)
+    if path.is_dir():
+        raise ValueError(f"{what} {path} is a folder; give a file name")
+    folder = path.parent
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent
+    if not folder.is_dir():
+        raise ValueError(f"{what} {path}: {folder} is a file, not a folder")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise ValueError(f"{what} {path}: cannot write in {folder} (permission denied)")
+    return path
+
+
 def write_json_atomic(path: str | os.PathLike, obj) -> Path:
     data = (json.dumps(obj, indent=2, sort_keys=True) + "\n").encode()
     return write_atomic(path, lambda fh: fh.write(data))
