@@ -143,7 +143,18 @@ CONDITIONS: dict[str, Condition] = {
 
 
 def make_condition(name: str, overrides: dict | None = None) -> Condition:
-    """The named condition of the paper, with ``overrides`` (e.g. from a TOML suite)."""
+    """The named condition of the paper, with ``overrides`` (e.g. from a TOML suite).
+
+    ``name`` may instead be an import path, ``package.module:NAME``, naming a Condition
+    defined outside the package (a worker process imports it); it takes the path as its
+    name, so that trial files name a condition every process can find again."""
+    if ":" in name:
+        from ..imports import resolve
+        base = resolve(name, "condition")
+        if not isinstance(base, Condition):
+            raise ValueError(f"condition {name!r} must name a Condition; got {type(base).__name__}")
+        return with_overrides(dataclasses.replace(base, name=name), overrides)
     if name not in CONDITIONS:
-        raise KeyError(f"unknown condition {name!r}; known conditions: {', '.join(CONDITIONS)}")
+        raise KeyError(f"unknown condition {name!r}; known conditions: {', '.join(CONDITIONS)} "
+                       "(or a Condition by import path, 'package.module:NAME')")
     return with_overrides(CONDITIONS[name], overrides)

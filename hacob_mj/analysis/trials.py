@@ -69,7 +69,7 @@ def summarize(log: trial_log.TrialLog, path: Path, keep_detail: bool = False) ->
             raise UnusableTrial(f"{path}: trial meta has no {key!r}")
     try:
         spec = envs.spec(meta["env"])
-    except KeyError as err:
+    except (KeyError, ValueError) as err:      # an unknown world, or one that cannot be imported
         raise UnusableTrial(f"{path}: {err.args[0]}") from None
     s = np.asarray(log.s)
     if s.ndim != 2 or s.shape[1] != spec.sensory_dim:

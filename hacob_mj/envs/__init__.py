@@ -2,16 +2,28 @@
 
 A world registers a factory (which may import MuJoCo lazily) and a spec factory (plain
 data, no simulator) so that the measures can read a world's layout cheaply.
+
+A world from outside the package is named by import path instead, ``package.module:name``
+(``load("mylab.worlds:make_world")``, or ``world = "..."`` in a suite): ``name`` is a
+callable (a function or a World class) that returns a World. It may carry ``spec``, a
+WorldSpec or a function returning one, so that the measures read the world's layout
+without building it. The world's spec takes the import path as its name: trial files then
+name their world in a way every process can find again (worker processes, Ray tasks,
+``analyze`` later). A world ``register``-ed at run time is known only to the process that
+registered it, so suites that run in worker processes refuse it (``portable``).
 """
 from __future__ import annotations
 
+import dataclasses
 import importlib
 from typing import Callable
 
+from ..imports import is_reference, resolve
 from .base import World
 from .spec import WorldSpec
 
 _WORLDS: dict[str, tuple[Callable[..., World], Callable[[], WorldSpec], str]] = {}
+_IMPORTED: dict[str, tuple[Callable[..., World], Callable[[], WorldSpec], str]] = {}
 
 
 def register(name: str, factory: Callable[..., World], spec: Callable[[], WorldSpec],
@@ -28,9 +40,46 @@ def describe() -> dict[str, str]:
 
 
 def _entry(name: str):
-    if name not in _WORLDS:
-        raise KeyError(f"unknown world {name!r}; known worlds: {', '.join(names())}")
-    return _WORLDS[name]
+    if name in _WORLDS:
+        return _WORLDS[name]
+    if is_reference(name):
+        if name not in _IMPORTED:
+            _IMPORTED[name] = _imported(name)
+        return _IMPORTED[name]
+    raise KeyError(f"unknown world {name!r}; known worlds: {', '.join(names())} "
+                   "(or a factory by import path, 'package.module:name')")
+
+
+def _imported(ref: str):
+    """Factory and spec of the world that import path ``ref`` names (named ``ref``)."""
+    factory = resolve(ref, "world")
+    if not callable(factory):
+        raise ValueError(f"world {ref!r} must name a callable that returns a World; got {type(factory).__name__}")
+
+    def build(**kwargs) -> World:
+        world = factory(**kwargs)
+        if not isinstance(getattr(world, "spec", None), WorldSpec) or not callable(getattr(world, "execute", None)):
+            raise ValueError(f"world {ref!r} returned a {type(world).__name__}, not a World "
+                             "(a spec and execute/execute_batch)")
+        if world.spec.name != ref:
+            world.spec = dataclasses.replace(world.spec, name=ref)
+        return world
+
+    cached: list[WorldSpec] = []
+
+    def build_spec() -> WorldSpec:
+        if not cached:
+            given = getattr(factory, "spec", None)
+            given = given() if callable(given) else given
+            cached.append(dataclasses.replace(given, name=ref) if isinstance(given, WorldSpec) else build().spec)
+        return cached[0]
+    return build, build_spec, f"imported from {ref}"
+
+
+def portable(name: str) -> bool:
+    """Whether a fresh process (a suite's worker, a Ray task) knows the world ``name``: a
+    world of this package or one named by import path, not one registered at run time."""
+    return name in _BUILTIN or is_reference(name)
 
 
 def load(name: str, **kwargs) -> World:
@@ -79,4 +128,6 @@ def _arm3d_spec():
 register("arm3d_tools", _arm3d, _arm3d_spec,
          "the same experiment in 3D (yaw + 3 pitch joints + gripper on a table, 2 sticks, ball, 10 boxes)")
 
-__all__ = ["World", "WorldSpec", "load", "names", "spec", "register", "describe"]
+_BUILTIN = frozenset(_WORLDS)     # registered by this package: every process has them
+
+__all__ = ["World", "WorldSpec", "load", "names", "spec", "register", "describe", "portable"]

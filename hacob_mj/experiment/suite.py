@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
+from .. import envs
 from .lock import exclusive_lock
 from .manifest import Tracker
 from .plan import TrialTask, clean_stale_temporaries, inspect_trial, plan, planned_config
@@ -57,6 +58,10 @@ def run_suite(suite: Suite, out_dir: str | os.PathLike, *, workers: int | None =
         raise ValueError(f"unknown executor {executor!r} (process or ray)")
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
         raise ValueError(f"--workers must be a positive integer, got {workers!r}")
+    if not envs.portable(suite.world):
+        raise ValueError(f"world {suite.world!r} was registered in this process (envs.register); the trials "
+                         "run in worker processes, which start afresh and do not know it: name its factory by "
+                         "import path in the suite, world = 'package.module:name' (docs/extending.md)")
     out_dir = Path(out_dir).resolve()
     tasks = plan(suite, config_of)
     t0 = time.perf_counter()

@@ -1,5 +1,5 @@
-"""The suite loader: declarative TOML files that say which world, which conditions, which seeds and
-how many iterations (DESIGN.md section 2, ``tasks/``).
+"""The suite loader: declarative TOML files that say which world, which conditions, which
+seeds and how many iterations (DESIGN.md section 2, ``tasks/``).
 
 A suite is named by the stem of a file in ``tasks/`` (``quick`` -> ``tasks/quick.toml``) or
 given as a path to any TOML file. The schema (every other key is an error)::
@@ -15,7 +15,10 @@ given as a path to any TOML file. The schema (every other key is an error)::
 
 ``label`` (default: the condition's name) names the condition's output folder and must be
 unique within the suite, so one condition can appear several times with different
-overrides (a sensitivity study). ``overrides`` replaces named parameters of the condition
+overrides (a sensitivity study). A world or a condition from outside the package is
+named by import path, ``world = "mylab.worlds:make_world"``, ``name =
+"mylab.rules:CURIOUS"`` (docs/extending.md); such a condition's label defaults to the
+part after the colon. ``overrides`` replaces named parameters of the condition
 (``make_condition`` checks them). Everything is checked before anything runs; an error is
 a ValueError (or KeyError for unknown names) naming the file and the key.
 """
@@ -29,6 +32,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from .. import envs
+from ..imports import is_reference
 from ..paths import tasks_dir
 
 TOP_KEYS = ("description", "world", "iterations", "trials", "conditions")
@@ -43,7 +47,7 @@ class SuiteError(ValueError):
 @dataclass(frozen=True)
 class SuiteCondition:
     label: str          # output folder name, unique in the suite
-    name: str           # a name of hacob_mj.agent.conditions.CONDITIONS
+    name: str           # a name of hacob_mj.agent.conditions.CONDITIONS, or an import path
     overrides: dict[str, Any] = field(default_factory=dict)
 
     def as_dict(self) -> dict:
@@ -154,8 +158,14 @@ def parse_suite(data: dict, path: Path, *, check_condition, condition_names, wor
     if not isinstance(world, str):
         fail("world", f"must be a string, got {world!r}")
     known_worlds = world_names()
-    if world not in known_worlds:
-        fail("world", f"unknown world {world!r} (known: {', '.join(known_worlds)})")
+    if is_reference(world):
+        try:
+            envs.spec(world)
+        except (KeyError, ValueError) as err:
+            fail("world", _message(err))
+    elif world not in known_worlds:
+        fail("world", f"unknown world {world!r} (known: {', '.join(known_worlds)}, "
+             "or a factory by import path, 'package.module:name')")
 
     iterations = data["iterations"]
     if isinstance(iterations, bool) or not isinstance(iterations, int) or iterations < 1:
@@ -196,9 +206,10 @@ def parse_suite(data: dict, path: Path, *, check_condition, condition_names, wor
         name = entry.get("name")
         if not isinstance(name, str):
             fail(f"{where}.name", "missing or not a string")
-        if name not in known:
-            fail(f"{where}.name", f"unknown condition {name!r} (known: {', '.join(known)})")
-        label = entry.get("label", name)
+        if name not in known and not is_reference(name):
+            fail(f"{where}.name", f"unknown condition {name!r} (known: {', '.join(known)}, "
+                 "or a Condition by import path, 'package.module:NAME')")
+        label = entry.get("label", name.partition(":")[2] if is_reference(name) else name)
         if not isinstance(label, str) or not LABEL_RE.match(label):
             fail(f"{where}.label", f"{label!r} is not a usable folder name "
                  "(letters, digits and . _ + = -, not starting with a symbol)")

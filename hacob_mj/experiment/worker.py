@@ -9,7 +9,6 @@ import it.
 """
 from __future__ import annotations
 
-import importlib
 import os
 import socket
 import time
@@ -17,6 +16,7 @@ import traceback
 from pathlib import Path
 from typing import Callable
 
+from ..imports import resolve
 from . import log as trial_log
 from .plan import TrialTask
 
@@ -45,10 +45,7 @@ def learner_trial(task: TrialTask, on_progress: Callable[[int], None]):
 
 
 def resolve_trial_fn(ref: str) -> Callable:
-    module, _, name = ref.partition(":")
-    if not module or not name:
-        raise ValueError(f"trial function {ref!r}: expected 'module:function'")
-    return getattr(importlib.import_module(module), name)
+    return resolve(ref, "trial function")
 
 
 class ProgressBatcher:
