@@ -25,9 +25,9 @@ import numpy as np
 
 from ..dmp import N_STEPS, check_motor, commands as dmp_commands
 from .base import SimulationError, World
-from .mujoco_rules import RuleConfig, ToolRules
 from .deadbeat import check_model
 from .layout import OutcomeLayout
+from .mujoco_rules import RuleConfig, ToolRules
 from .spec import WorldSpec
 
 SUBSTEPS_NUMERIC = "hacob_substeps"
