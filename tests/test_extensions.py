@@ -27,8 +27,9 @@ QUIET = {"progress": False, "echo": lambda text: None}
 
 
 def example_module() -> str:
-    blocks = re.findall(r"```python\n(.*?)```", DOC.read_text(), flags=re.S)
-    assert blocks and blocks[0].startswith("# mylab_ext.py")
+    blocks = [b for b in re.findall(r"```python\n(.*?)```", DOC.read_text(), flags=re.S)
+              if b.startswith("# mylab_ext.py")]
+    assert len(blocks) == 1
     return blocks[0]
 
 

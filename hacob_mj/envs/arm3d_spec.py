@@ -163,5 +163,6 @@ def arm3d_spec(name: str = "arm3d_tools") -> WorldSpec:
         exploration={label: LAYOUT.final_xy(point) for label, point in TOOL_EXPLORATION.items()},
         exploration_bounds=TABLE,
         box_index=LAYOUT.index("box"),
+        flat_spaces=("hand", "stick1"),   # as the 2D world (the authors' F-RGB)
         layout=LAYOUT,
     )

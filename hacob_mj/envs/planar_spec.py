@@ -99,5 +99,6 @@ def planar_spec(name: str) -> WorldSpec:
         exploration={label: L.final_xy(point) for label, point in TOOL_EXPLORATION.items()},
         exploration_bounds=(-2.0, 2.0, -2.0, 2.0),
         box_index=L.index("box"),
+        flat_spaces=("hand", "stick1"),   # the as-run F-RGB: outcome values 0-14
         layout=L,
     )
