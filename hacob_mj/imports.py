@@ -19,14 +19,15 @@ def is_reference(name) -> bool:
 
 
 def resolve(ref: str, what: str):
-    """The object ``ref`` names. ValueError for a malformed path, KeyError naming the module
-    or attribute that cannot be found; errors raised by the module itself pass through."""
+    """The object ``ref`` names. ValueError for a malformed path; KeyError naming the module
+    that cannot be imported (missing, or failing on import: its error is in the message,
+    as for curiosity rules, ``agent.strategies``) or the attribute it lacks."""
     if not isinstance(ref, str) or not _REF.match(ref):
         raise ValueError(f"{what} {ref!r}: expected an import path 'package.module:name'")
     module, _, attr = ref.partition(":")
     try:
         obj = importlib.import_module(module)
-    except ImportError as err:
+    except Exception as err:               # the user's module: missing, or failing on import
         raise KeyError(f"{what} {ref!r}: cannot import {module!r} ({type(err).__name__}: {err}); "
                        "is it installed, or its folder on PYTHONPATH?") from err
     for part in attr.split("."):

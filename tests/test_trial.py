@@ -1,5 +1,4 @@
 """run_trial and ``hacob-mj trial``: the file, determinism, every condition on both worlds."""
-import dataclasses
 import json
 
 import numpy as np
@@ -25,7 +24,7 @@ def test_file_contents_and_no_wall_time_inside(tmp_path):
     meta = log.meta
     assert {k: meta[k] for k in ("env", "condition", "seed", "iterations", "bootstrap")} == \
         {"env": KIN, "condition": "H-P-AMB", "seed": 7, "iterations": 200, "bootstrap": 100}
-    assert meta["config"] == dataclasses.asdict(make_condition("H-P-AMB"))
+    assert meta["config"] == make_condition("H-P-AMB").as_dict()
     assert meta["version"] == hacob_mj.__version__ and meta["modules"] == [1, 2, 3, 4, 5, 6]
     assert not any("time" in key for key in meta)
     timing = json.loads(L.timing_path(path).read_text())
@@ -96,7 +95,9 @@ def test_every_condition_on_both_worlds(env, iterations, condition):
     # the motor vector is logged as sent (it may leave [-1, 1]; the world clips it)
     assert np.isfinite(log.s).all() and np.isfinite(log.m).all()
     assert set(log.babbling_module[100:]) <= ({1} if flat else set(range(1, 7)))
-    assert (len(log.tool_iteration) > 0) == (not flat)
+    # a tool is chosen exactly when module 4 babbles (greedy babbling may never pick it in
+    # 60 iterations: interests tie at 0 and go to module 1 first)
+    assert np.array_equal(log.tool_iteration, [] if flat else np.flatnonzero(log.babbling_module == 4))
     if condition != "F-RmB":
         assert log.interests[-1].max() > 0
 

@@ -1,5 +1,5 @@
 """``hacob-mj list``: the worlds (with their dm_control tasks and Gymnasium environments),
-the learner's conditions and the suites one can run."""
+the learner's conditions and curiosity rules, and the suites one can run."""
 from __future__ import annotations
 
 import textwrap
@@ -10,18 +10,22 @@ def add_parser(sub) -> None:
     p.set_defaults(func=main)
 
 
+def _describe(c) -> str:
+    """A few words per condition, from its rules' summaries."""
+    from ..agent import strategies
+    if c.architecture == "flat":
+        if c.motor_babbling:
+            return "flat, random motor babbling"
+        return "flat, random goal babbling" + (" in the whole outcome" if c.flat_outputs == "all" else "")
+    return ", ".join(["hierarchical"] + [strategies.get(kind, getattr(c, kind)).summary
+                                         for kind in strategies.KINDS])
+
+
 def _conditions() -> tuple[list[tuple[str, str]], str]:
     """(name, what it is) per condition, and the overridable parameters with defaults."""
     import dataclasses
     from ..agent.conditions import CONDITIONS
-    rows = []
-    for name, c in CONDITIONS.items():
-        if c.architecture == "flat":
-            what = "flat, " + ("random motor babbling" if c.motor_babbling else "random goal babbling")
-        else:
-            what = (f"hierarchical, {c.model_babbling} model babbling, "
-                    f"tool choice by {c.tool_choice}")
-        rows.append((name, what))
+    rows = [(name, _describe(c)) for name, c in CONDITIONS.items()]
     conds = list(CONDITIONS.values())
     shared, varying = [], []
     for f in dataclasses.fields(conds[0]):
@@ -47,6 +51,8 @@ def _gym_environments() -> list[tuple[str, str]]:
 
 def main(args) -> int:
     from .. import envs
+    from ..agent import strategies
+    from ..agent.conditions import EXTRA
     from ..experiment.suite_file import load_suite, suite_names
 
     print("worlds:")
@@ -58,13 +64,20 @@ def main(args) -> int:
     print("Gymnasium environments (import hacob_mj.gym; gymnasium.make(ID)):")
     for name, text in _gym_environments():
         print(f"  {name:28s} {text}")
-    print("conditions:")
+    extra = {c.name for c in EXTRA}
     rows, params = _conditions()
-    for name, text in rows:
-        print(f"  {name:24s} {text}".rstrip())
+    for heading, rows_here in (("conditions:", [r for r in rows if r[0] not in extra]),
+                               ("conditions from the 2016 code's options that the paper did not use:",
+                                [r for r in rows if r[0] in extra])):
+        print(heading)
+        for name, text in rows_here:
+            print(f"  {name:24s} {text}".rstrip())
     if params:
         print("  overridable parameters (defaults, the same in every condition):")
         print(textwrap.fill(params, width=100, initial_indent="    ", subsequent_indent="    "))
+    print("curiosity rules (the condition fields; hacob_mj.agent.strategies.register adds one):")
+    for kind in strategies.KINDS:
+        print(f"  {kind:24s} {', '.join(strategies.names(kind))}")
     print("suites (hacob-mj run NAME, or a path to your own .toml):")
     for name in suite_names():
         try:
