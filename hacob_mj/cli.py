@@ -40,6 +40,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+
     def error(msg, code: int) -> int:
         print(f"hacob-mj {args.command}: error: {msg}", file=sys.stderr)
         return code
