@@ -15,7 +15,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ["docs/extending.md"]
-REQUIRED = {"docs/extending.md": ["A Gymnasium agent loop", "Adding a curiosity rule", "Adding a world"]}
+REQUIRED = {"docs/extending.md": ["A Gymnasium agent loop", "Adding a curiosity rule", "Adding a world",
+                                  "A world and a condition by import path"]}
 
 RUNS = "python"
 FENCE = re.compile(r"^(```+|~~~+)\s*(\S*)")

@@ -9,6 +9,8 @@ import numpy as np
 import pytest
 
 import hacob_mj
+from hacob_mj import envs
+from hacob_mj.analysis.behaviour import OBJECT, behaviour
 
 KIN = "planar_tools_kinematic"
 
@@ -29,6 +31,26 @@ def test_h_p_amb_reaches_stick_behaviour(rule):
                                                    overrides={"nn_tie_rule": rule}).log.s[100 + 3000:])
                  for seed in range(4)]
     assert np.mean(fractions) > 0.10 and sum(f > 0.05 for f in fractions) >= 3
+
+
+def ball_fraction(s, world):
+    return float(np.mean(behaviour(s, envs.spec(world).behaviour) == OBJECT))
+
+
+@pytest.mark.slow
+def test_tie_rule_decides_whether_the_ball_is_ever_moved():
+    """DESIGN.md section 5: nearest-neighbour ties broken uniformly at random, not to the
+    first stored point, change the dynamics completely. Measured on the unclipped
+    kinematic world (the one that matches the authors' trials), H-P-AMB, 4000 iterations,
+    seeds 0-7: random ties moved the ball in 6 seeds of 8 (3.8-26.7 % of the last 1000
+    iterations), first ties in 1 of 8 (and 1 and 8 episodes in two others). Here: seeds
+    0, 4 and 5 (random: 26.7, 15.1 and 3.8 %; first: never)."""
+    world = "planar_tools_kinematic_unclipped"
+    for seed in (0, 4, 5):
+        random_ties = hacob_mj.run_trial(world, "H-P-AMB", 4000, seed, overrides={"nn_tie_rule": "random"}).log.s
+        first_ties = hacob_mj.run_trial(world, "H-P-AMB", 4000, seed, overrides={"nn_tie_rule": "first"}).log.s
+        assert ball_fraction(random_ties[-1000:], world) > 0.02, seed
+        assert ball_fraction(first_ties, world) == 0.0, seed
 
 
 def test_random_motor_babbling_rarely_grasps():

@@ -53,7 +53,7 @@ def main(args) -> int:
     from .. import envs
     from ..agent import strategies
     from ..agent.conditions import EXTRA
-    from ..registry import load_suite, suite_names
+    from ..experiment.suite_file import load_suite, suite_names
 
     print("worlds:")
     for name, text in envs.describe().items():

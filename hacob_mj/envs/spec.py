@@ -12,6 +12,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .layout import OutcomeLayout
+
 
 @dataclass(frozen=True)
 class Space:
@@ -81,6 +83,12 @@ class WorldSpec:
     # vector). The authors' F-RGB saw hand and stick 1 only (DESIGN.md section 5).
     flat_spaces: tuple[str, ...] = ()
     extra: dict = field(default_factory=dict)
+    layout: OutcomeLayout | None = None   # the outcome's order (the MuJoCo worlds need it)
+
+    def __post_init__(self):
+        if self.layout is not None and self.layout.dim != self.sensory_dim:
+            raise ValueError(f"world {self.name!r}: its outcome layout has {self.layout.dim} values, "
+                             f"its sensory bounds {self.sensory_dim}")
 
     @property
     def sensory_dim(self) -> int:
@@ -122,3 +130,5 @@ TOOL_HIERARCHY = (
     Module(6, "stick2-object", "stick2", "object"),
 )
 TOOL_CHOICE = {4: (3, 6)}   # module 4 reaches its S_object goal with stick 1 (3) or stick 2 (6)
+# the paper's exploration measures (DESIGN.md section 6) and the point each follows
+TOOL_EXPLORATION = {"hand": "hand", "stick_1": "stick1", "stick_2": "stick2", "object": "ball"}
