@@ -21,6 +21,7 @@ def test_built_package_carries_and_finds_its_data(tmp_path):
     data = tmp_path / "hacob_mj" / "_data"
     assert {p.name for p in (data / "models").iterdir()} >= {"planar_tools.xml", "arm3d_tools.xml"}
     assert {p.stem for p in (data / "tasks").glob("*.toml")} >= {"cogsci2016", "quick", "smoke"}
+    assert (tmp_path / "hacob_mj" / "analysis" / "waves_bias.json").is_file()   # the report's bias column
     code = ("import hacob_mj.paths as p, hacob_mj.registry as r; "
             "print(p.models_dir()); print(p.model_path('planar_tools.xml')); print(r.load_suite('quick').world)")
     out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env={"PYTHONPATH": str(tmp_path)},

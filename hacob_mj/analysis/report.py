@@ -26,11 +26,13 @@ PUBLISHED = {
 PUBLISHED_TRIALS = 100
 PAPER_ITERATIONS = 100_000
 WAVES_RULE = (
-    "Curves are averaged over consecutive 2000-iteration windows; a curve has risen at the first "
-    "window above 10 % or above half its final level (median over the second half), whichever is "
-    "lower. A trial meets the criteria "
-    "when stick and object final levels exceed 10 %, the object rises at least 1000 iterations after "
-    "the stick, and from its rise on neither curve changes by 15 points or more between windows."
+    "Each curve is read as its median over consecutive 2000-iteration windows, then as the running "
+    "median of three windows, so that a spike shorter than two windows does not count. A curve has "
+    "risen at the first window above 10 % or above half its final level (median over the second half), "
+    "whichever is lower; the step out of that window still belongs to the rise, which may be steep. A "
+    "trial meets the criteria when stick and object final levels exceed 10 %, the object rises at least "
+    "1000 iterations after the stick, and after its rise neither curve changes by 15 points or more "
+    "between consecutive windows."
 )
 ABRUPT = "abrupt_changes"
 
@@ -134,7 +136,7 @@ def render_markdown(report: dict) -> str:
     for t in report["tests"]:
         lines.append(f"| {t['measure']} | {t['a']} | {t['b']} | {t['u']:g} | {t['p']:.3g} | {t['stars']} |")
     lines += ["", "## Overlapping-waves rule", "", report["waves_rule"], "",
-              "Calibrated on the authors' own verdicts for 300 of their trials "
+              "Cross-validated on the authors' own verdicts for 300 of their trials "
               "(see docs/waves-calibration.md in the repository).", ""]
     if report.get("figures"):
         lines += ["## Figures", ""]

@@ -3,22 +3,28 @@
 The authors judged by eye whether stick and object behaviours "increase from 0 to more
 than 10 % (potentially after an initial phase with a steady low value), are followed by a
 curve with small slope and no abrupt changes, and object starts to rise at least 1000
-iterations after stick". The rule, in two sentences:
+iterations after stick". The rule, in three sentences:
 
-    The curves are averaged over consecutive windows of 2000 iterations; a curve has
-    risen at the first window above 10 % or above half its final level (its median over
-    the second half of the trial), whichever is lower. A trial meets the criteria when
-    the stick and object final levels both exceed 10 %, the object rises at least 1000
-    iterations after the stick, and from its rise on neither curve changes by 15 points
-    or more between consecutive windows.
+    Each curve is read as its median over consecutive windows of 2000 iterations, then
+    as the running median of three windows, so that a spike shorter than two windows
+    does not count. A curve has risen at the first window above 10 % or above half its
+    final level (its median over the second half of the trial), whichever is lower; the
+    step out of that window still belongs to the rise, which may be steep. A trial meets
+    the criteria when the stick and object final levels both exceed 10 %, the object
+    rises at least 1000 iterations after the stick, and after its rise neither curve
+    changes by 15 points or more between consecutive windows.
 
-Window and step were calibrated against the authors' verdicts on 300 of their trials
-(``docs/waves-calibration.md``); 10 % and 1000 iterations are the paper's. The hand curve
-is not judged (its fall when tools are first used is abrupt in trials the authors
-accepted). Trials shorter than two windows cannot show the pattern and are rejected.
-Two consequences of the windows: the 1000-iteration gap amounts to "the object rises in a
-later window than the stick", and the paper's "from 0" is not checked (a curve already
-above its rise level in the first window rises there).
+Why each part: the paper asks for no abrupt change in what *follows* the rise, and the
+authors accepted trials whose curves rose by 20-30 points in 2000 iterations; counting the
+rise as an abrupt change made the rule reject them (its largest error, in H-P-AMB). The
+medians keep short spikes and the noise of digitised curves from counting as abrupt
+changes. Window, step and half level were cross-validated against the authors' verdicts
+on 300 of their trials (``docs/waves-calibration.md``); 10 % and 1000 iterations are the
+paper's. The hand curve is not judged (its fall when tools are first used is abrupt in
+trials the authors accepted). Trials shorter than two windows cannot show the pattern and
+are rejected. Two consequences of the windows: the 1000-iteration gap amounts to "the
+object rises in a later window than the stick", and the paper's "from 0" is not checked
+(a curve already above its rise level in the first window rises there).
 """
 from __future__ import annotations
 
@@ -29,6 +35,9 @@ STEP = 15.0         # percentage points: a larger change between windows is abru
 RISE = 10.0         # the paper's "more than 10 %"
 GAP = 1000.0        # the paper's "at least 1000 iterations after"
 HALF = 0.5          # a curve has risen when above this fraction of its final level (or 10 %)
+SPIKE = 3           # windows in the running median (1: none)
+RISE_STEPS = 1      # steps out of the rise window that belong to the rise (0: none)
+STATISTIC = "median"   # of the points in a window ("mean": the rule before the cross-validation)
 GRAIN = 100.0       # resampling step for coarse curves (the paper's bin)
 
 
@@ -56,10 +65,14 @@ def _validate(iterations, hand, stick, obj) -> tuple[np.ndarray, ...]:
     return tuple(arrays)
 
 
-def window_means(iterations: np.ndarray, curve: np.ndarray, window: float = WINDOW) -> tuple[np.ndarray, np.ndarray]:
-    """Means of a curve over consecutive windows of ``window`` iterations from its first
-    point, whatever its resolution: coarse curves are first interpolated to 100-iteration
-    steps, fine ones are averaged as they are. Returns (window centres, means)."""
+def window_levels(iterations: np.ndarray, curve: np.ndarray, window: float = WINDOW,
+                  statistic: str = STATISTIC) -> tuple[np.ndarray, np.ndarray]:
+    """Medians (or means) of a curve over consecutive windows of ``window`` iterations
+    from its first point, whatever its resolution: coarse curves are first interpolated
+    to 100-iteration steps, fine ones are read as they are. Returns (window centres,
+    levels)."""
+    if statistic not in ("median", "mean"):
+        raise ValueError(f"window_levels: statistic must be 'median' or 'mean', got {statistic!r}")
     x = np.asarray(iterations, dtype=float)
     y = np.asarray(curve, dtype=float)
     grain = min(GRAIN, float(np.median(np.diff(x))))
@@ -70,16 +83,44 @@ def window_means(iterations: np.ndarray, curve: np.ndarray, window: float = WIND
     if k == 0:
         return np.zeros(0), np.zeros(0)
     centres = grid[: k * per].reshape(k, per).mean(axis=1)
-    return centres, values[: k * per].reshape(k, per).mean(axis=1)
+    blocks = values[: k * per].reshape(k, per)
+    return centres, (np.median(blocks, axis=1) if statistic == "median" else blocks.mean(axis=1))
+
+
+def running_median(levels: np.ndarray, width: int = SPIKE) -> np.ndarray:
+    """Running median over ``width`` (odd) consecutive values, the end values repeated at
+    the edges: removes excursions of up to width // 2 values and keeps steps sharp."""
+    if width < 1 or width % 2 == 0:
+        raise ValueError(f"running_median: width must be odd and >= 1, got {width}")
+    m = np.asarray(levels, dtype=float)
+    if width == 1 or m.size == 0:
+        return m.copy()
+    padded = np.pad(m, width // 2, mode="edge")
+    return np.median(np.lib.stride_tricks.sliding_window_view(padded, width), axis=1)
+
+
+def judged_curves(iterations, stick, obj, *, window: float = WINDOW, spike: int = SPIKE,
+                  statistic: str = STATISTIC) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The stick and object curves as the rule reads them: (window centres, stick, object)."""
+    t, ms = window_levels(iterations, stick, window, statistic)
+    _, mo = window_levels(iterations, obj, window, statistic)
+    return t, running_median(ms, spike), running_median(mo, spike)
 
 
 def criteria(iterations, hand, stick, object, *, window: float = WINDOW, step: float = STEP,
-             half_level: float = HALF) -> dict:
+             half_level: float = HALF, spike: int = SPIKE, rise_steps: int = RISE_STEPS,
+             statistic: str = STATISTIC) -> dict:
     """Each criterion of the rule and what it was computed from (for reports and checks).
-    The keyword parameters exist for the calibration's robustness checks only."""
+    The keyword parameters exist for the calibration only (its cross-validation, and the
+    rule before it, ``calibration.BEFORE``)."""
     x, _, s, o = _validate(iterations, hand, stick, object)
-    t, ms = window_means(x, s, window)
-    _, mo = window_means(x, o, window)
+    t, ms, mo = judged_curves(x, s, o, window=window, spike=spike, statistic=statistic)
+    return judge(t, ms, mo, step=step, half_level=half_level, rise_steps=rise_steps)
+
+
+def judge(t: np.ndarray, ms: np.ndarray, mo: np.ndarray, *, step: float = STEP,
+          half_level: float = HALF, rise_steps: int = RISE_STEPS) -> dict:
+    """The criteria on curves already read as the rule reads them (``judged_curves``)."""
     n = t.shape[0]
     out = {"windows": int(n), "long_enough": n >= 2}
     if n < 2:
@@ -92,14 +133,16 @@ def criteria(iterations, hand, stick, object, *, window: float = WINDOW, step: f
         above = np.flatnonzero(m > min(RISE, half_level * level))
         return int(above[0]) if above.size else None
 
+    def after_rise(m, k):
+        return np.abs(np.diff(m[min(k + rise_steps, n - 1):])) if k is not None else np.zeros(0)
+
     ks, ko = rise(ms, level_s), rise(mo, level_o)
     out["stick_level"], out["object_level"] = level_s, level_o
     out["stick_rise"] = None if ks is None else float(t[ks])
     out["object_rise"] = None if ko is None else float(t[ko])
     out["levels"] = bool(level_s > RISE and level_o > RISE)
     out["order"] = bool(ks is not None and ko is not None and t[ko] - t[ks] >= GAP)
-    steps = [np.abs(np.diff(ms[ks:])) if ks is not None else np.zeros(0),
-             np.abs(np.diff(mo[ko:])) if ko is not None else np.zeros(0)]
+    steps = [after_rise(ms, ks), after_rise(mo, ko)]
     out["largest_step"] = float(max((st.max() for st in steps if st.size), default=0.0))
     out["smooth"] = bool(round(out["largest_step"], 9) < step)   # see abrupt.py on rounding
     out["valid"] = bool(out["levels"] and out["order"] and out["smooth"])
