@@ -64,7 +64,10 @@ def test_analyze_writes_every_file_with_the_documented_shape(suite, tmp_path):
     t = next(t for t in tests if t["measure"] == "hand" and {t["a"], t["b"]} == {"F-RmB", "H-P-AMB-CTC"})
     assert t["u"] in (0.0, 9.0) and t["stars"] == ("*" if t["p"] < 0.05 else "")
     md = (out / "report.md").read_text()
-    assert "| H-P-AMB-CTC | 3 | 3 | 100 | 79 |" in md and "Fig. 5" in md
+    assert "| H-P-AMB-CTC | 3 | 3 | 100 | +0.0 ± 0.4 | 79 |" in md and "Fig. 5" in md
+    # the rule's measured bias (waves_bias.json) for 3 trials: per 100 x 3 / 100
+    bias = on_disk["conditions"]["H-GR-AMB"]["waves_rule_bias"]
+    assert bias["bias"] == pytest.approx(0.12) and bias["sd"] == pytest.approx(3.3 * 0.03 ** 0.5, abs=0.01)
     assert not (suite / "report.json").exists()        # --out respected
 
 

@@ -10,6 +10,7 @@ import numpy as np
 from ..experiment.atomic import write_atomic, write_json_atomic
 from . import figures
 from .behaviour import CATEGORIES
+from .calibration import expected_bias, load_bias
 from .stats import pairwise
 from .trials import PATTERN, TrialSummary, check_comparable, find_trial_files, load_summaries
 
@@ -47,7 +48,12 @@ def _quartiles(values) -> dict[str, float]:
     return {"median": float(med), "q1": float(q1), "q3": float(q3)}
 
 
-def _condition_entry(trials: list[TrialSummary], run_dir: Path) -> dict:
+def _rule_bias(condition: str, trials: int, data: dict) -> dict | None:
+    b = expected_bias(condition, trials, data)
+    return None if b is None else {"bias": b[0], "sd": b[1]}
+
+
+def _condition_entry(trials: list[TrialSummary], run_dir: Path, bias: dict) -> dict:
     measures = list(trials[0].exploration)
     at = trials[0].exploration_at
     return {
@@ -59,6 +65,7 @@ def _condition_entry(trials: list[TrialSummary], run_dir: Path) -> dict:
         "exploration": {m: _quartiles([t.exploration[m] for t in trials]) for m in measures},
         "waves_valid": int(sum(t.waves["valid"] for t in trials)),
         "waves_valid_pct": float(100.0 * np.mean([t.waves["valid"] for t in trials])),
+        "waves_rule_bias": _rule_bias(trials[0].base_condition, len(trials), bias),
         "abrupt_changes_median": float(np.median([t.abrupt_changes for t in trials])),
         "behaviour_late_pct": {c: float(np.mean([t.late_pct[c] for t in trials])) for c in CATEGORIES},
         "exploration_curve": {"episodes": at.tolist(),
@@ -76,7 +83,8 @@ def build_report(summaries: list[TrialSummary], run_dir: Path) -> dict:
     for s in sorted(summaries, key=lambda s: (s.condition, s.seed, str(s.path))):
         by_cond.setdefault(s.condition, []).append(s)
     names = _order(by_cond)
-    conditions = {c: _condition_entry(by_cond[c], run_dir) for c in names}
+    bias = load_bias()
+    conditions = {c: _condition_entry(by_cond[c], run_dir, bias) for c in names}
     measures = list(summaries[0].exploration) + [ABRUPT]
     samples = {c: {**{m: [t.exploration[m] for t in by_cond[c]] for m in measures[:-1]},
                    ABRUPT: [t.abrupt_changes for t in by_cond[c]]} for c in names}
@@ -106,13 +114,18 @@ def render_markdown(report: dict) -> str:
         f"{report['iterations']} iterations after a {report['bootstrap']}-iteration bootstrap per trial.", "",
         "## Table 1: behavioural analysis", "",
         "Trials meeting the overlapping-waves criteria (automated rule, see below) and the median "
-        "number of abrupt changes; the paper ran 100 trials of 100 000 iterations per condition.", "",
-        "| condition | trials | criteria met | % | paper (of 100) | median abrupt changes | paper |",
-        "| --- | ---: | ---: | ---: | ---: | ---: | ---: |",
+        "number of abrupt changes; the paper ran 100 trials of 100 000 iterations per condition. "
+        "Rule bias: what the rule's count of this many trials differs from the authors' own verdicts, "
+        "measured held out on 300 of their (kinematic) trials, with its spread "
+        "(hacob_mj/analysis/waves_bias.json).", "",
+        "| condition | trials | criteria met | % | rule bias | paper (of 100) | median abrupt changes | paper |",
+        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
     ]
     for name, c in conds.items():
         pub = PUBLISHED.get(name, {})
-        lines.append(f"| {name} | {c['trials']} | {c['waves_valid']} | {c['waves_valid_pct']:.0f} | "
+        b = c.get("waves_rule_bias")
+        bias = "-" if b is None else f"{round(b['bias'], 1) + 0.0:+.1f} ± {b['sd']:.1f}"
+        lines.append(f"| {name} | {c['trials']} | {c['waves_valid']} | {c['waves_valid_pct']:.0f} | {bias} | "
                      f"{pub.get('waves_valid', '-')} | {_fmt(c['abrupt_changes_median'])} | "
                      f"{pub.get('abrupt_changes_median', '-')} |")
     measures = list(next(iter(conds.values()))["exploration"])
