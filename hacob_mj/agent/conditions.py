@@ -1,19 +1,23 @@
-"""The six learning conditions of the paper as named, overridable configurations.
+"""The six learning conditions of the paper, and the 2016 code's unused options, as named,
+overridable configurations.
 
 Every choice and every constant of DESIGN.md section 5 is a field of ``Condition`` with
 DESIGN's value as its default, so that a suite can vary one of them (the reproduction
-study measures how sensitive the results are to each) without touching the learner.
-``make_condition(name, overrides)`` is the only way in from files: it validates what a
-TOML suite gives it and says exactly which key or value is wrong.
+study measures how sensitive the results are to each) without touching the learner. The
+three curiosity rules (model babbling, tool choice, interest measure) are names of
+registered strategies (``hacob_mj.agent.strategies``), so a rule added from outside the
+package is a value like the built-in ones. ``make_condition(name, overrides)`` is the only
+way in from files: it validates what a TOML suite gives it and says exactly which key or
+value is wrong.
 """
 from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
 
+from . import strategies
+
 ARCHITECTURES = ("flat", "hierarchical")
-MODEL_BABBLING = ("random", "proportional", "greedy")
-TOOL_CHOICES = ("competence", "curiosity")
 NN_TIE_RULES = ("buffered", "random", "first")
 TIE_RULES = ("first", "random")
 TOOL_QUERIES = ("tiled", "direct")
@@ -30,10 +34,14 @@ class Condition:
     architecture: str = "hierarchical"
     # flat only: True = random motor parameters every iteration (F-RmB), no goals
     motor_babbling: bool = False
-    # which module picks the goal: uniform, epsilon + proportional to interest, epsilon + greedy
+    # which module picks the goal, a registered strategy: "random" = uniform, "proportional"
+    # = epsilon + proportional to interest, "greedy" = epsilon + the most interesting;
+    # "softmax" = exp(interest / 0.1), the 2016 code's unused mode
     model_babbling: str = "proportional"
-    # a module with several children (2D: module 4 between 3 and 6): "competence" = the one
-    # whose stored outputs come nearest to the goal; "curiosity" = by interest (CTC)
+    # a module with several children (2D: module 4 between 3 and 6), a registered strategy:
+    # "competence" = the one whose stored outputs come nearest to the goal; "curiosity" = by
+    # interest (CTC); "interest_greedy" = ctc_uniform_probability uniform, else the most
+    # interesting (the 2016 code's unused mode)
     tool_choice: str = "competence"
     # exploration noise of the motor module: sigma = noise_ratio * (high - low) per dimension
     noise_ratio: float = 0.01
@@ -78,6 +86,11 @@ class Condition:
     # clipped (the world clips what it executes; the 2016 learner); "clipped" = clipped to
     # the motor bounds before it is sent
     motor_storage: str = "sent"
+    # how a module's interest is measured, a registered strategy: "local" = DESIGN's (goal
+    # interest |c - mean c of the k nearest goals|, followed at rate 1 / interest_rate);
+    # "global" = |change of mean competence| between the halves of the last
+    # competence_window goals (the 2016 code's unused mode)
+    interest_measure: str = "local"
 
     def __post_init__(self):
         _validate(self)
@@ -122,8 +135,14 @@ def _validate(c: Condition) -> None:
                              f"got {getattr(c, key)!r}")
 
     choice("architecture", ARCHITECTURES)
-    choice("model_babbling", MODEL_BABBLING)
-    choice("tool_choice", TOOL_CHOICES)
+    for kind in strategies.KINDS:
+        if ":" not in getattr(c, kind):
+            choice(kind, strategies.names(kind))
+            continue
+        try:                                  # an import path: import it now, not in a worker
+            strategies.get(kind, getattr(c, kind))
+        except ValueError as err:
+            raise ValueError(f"condition field {kind!r}: {err}") from None
     choice("nn_tie_rule", NN_TIE_RULES)
     choice("babbling_tie_rule", TIE_RULES)
     choice("tool_tie_rule", TIE_RULES)
@@ -165,6 +184,13 @@ def with_overrides(base: Condition, overrides: dict | None) -> Condition:
     return dataclasses.replace(base, **overrides)
 
 
+#: the 2016 code's options that the paper did not use, one change from H-P-AMB each
+EXTRA = (
+    Condition("H-SM-AMB", model_babbling="softmax"),
+    Condition("H-P-AMB-GTC", tool_choice="interest_greedy"),
+    Condition("H-P-AMB-global", interest_measure="global"),
+)
+
 CONDITIONS: dict[str, Condition] = {
     c.name: c for c in (
         Condition("F-RmB", architecture="flat", motor_babbling=True, model_babbling="random"),
@@ -174,12 +200,12 @@ CONDITIONS: dict[str, Condition] = {
         Condition("H-P-AMB", model_babbling="proportional"),
         Condition("H-GR-AMB", model_babbling="greedy"),
         Condition("H-P-AMB-CTC", model_babbling="proportional", tool_choice="curiosity"),
-    )
+    ) + EXTRA
 }
 
 
 def make_condition(name: str, overrides: dict | None = None) -> Condition:
-    """The named condition of the paper, with ``overrides`` (e.g. from a TOML suite)."""
+    """The named condition (``CONDITIONS``), with ``overrides`` (e.g. from a TOML suite)."""
     if name not in CONDITIONS:
         raise KeyError(f"unknown condition {name!r}; known conditions: {', '.join(CONDITIONS)}")
     return with_overrides(CONDITIONS[name], overrides)

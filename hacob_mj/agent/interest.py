@@ -1,8 +1,12 @@
-"""The interest model of one module (DESIGN.md section 5): goals, competence, progress.
+"""The interest models of one module (DESIGN.md section 5): goals, competence, progress.
 
-Goals are drawn uniformly in the module's output bounds. The interest of a goal is how
-much its competence differs from what was expected there (the mean competence of the
-k nearest earlier goals); the module's interest follows it with rate 1 / interest_rate.
+Goals are drawn uniformly in the module's output bounds and scored by a competence.
+``InterestModel`` is DESIGN's measure, the one the paper ran: the interest of a goal is how
+much its competence differs from what was expected there (the mean competence of the k
+nearest earlier goals), and the module's interest follows it with rate 1 / interest_rate.
+``GlobalProgress`` is the other progress mode of the 2016 code's interest model (explauto's
+``MiscRandomInterest``, ``progress_mode='global'``), which the paper did not use: the
+change of competence over the module's recent goals, wherever they were.
 """
 from __future__ import annotations
 
@@ -13,9 +17,10 @@ import numpy as np
 from .nn_index import ExactIndex
 
 
-class InterestModel:
-    def __init__(self, low, high, k: int = 20, window: int = 200, rate: int = 200,
-                 floor: float = 0.1):
+class GoalSpace:
+    """Goal sampling, competence and the scored goals' competences, shared by the measures."""
+
+    def __init__(self, low, high, floor: float = 0.1):
         self.low = np.asarray(low, dtype=float)
         self.high = np.asarray(high, dtype=float)
         self.dim = int(self.low.shape[0])
@@ -23,17 +28,16 @@ class InterestModel:
         self.diagonal = float(np.linalg.norm(self.span))
         if not self.diagonal > 0:
             raise ValueError("interest model: the goal space has zero extent")
-        self.k, self.window, self.rate, self.floor = int(k), int(window), int(rate), float(floor)
-        self.interest = 0.0
-        self._goals = ExactIndex(self.dim)
+        self.floor = float(floor)
         self._c = np.empty(1024)
+        self._n = 0
 
     def __len__(self) -> int:
-        return len(self._goals)
+        return self._n
 
     @property
     def competences(self) -> np.ndarray:
-        return self._c[: len(self)]
+        return self._c[: self._n]
 
     def sample(self, rng: np.random.Generator) -> np.ndarray:
         return self.low + self.span * rng.random(self.dim)
@@ -43,6 +47,25 @@ class InterestModel:
         diff = np.asarray(goal, float) - np.asarray(reached, float)
         d = math.sqrt(float(diff @ diff))
         return -max(d, self.floor) / self.diagonal
+
+    def _store(self, c: float) -> None:
+        n = self._n
+        if n == self._c.shape[0]:
+            self._c = np.concatenate([self._c, np.empty(n)])
+        self._c[n] = c
+        self._n = n + 1
+
+
+class InterestModel(GoalSpace):
+    """Local progress (DESIGN.md 5): the interest of a goal is |c - mean c of the k stored
+    goals nearest to it|; the module interest moves towards it at rate 1 / rate."""
+
+    def __init__(self, low, high, k: int = 20, window: int = 200, rate: int = 200,
+                 floor: float = 0.1):
+        super().__init__(low, high, floor)
+        self.k, self.window, self.rate = int(k), int(window), int(rate)
+        self.interest = 0.0
+        self._goals = ExactIndex(self.dim)
 
     def expected(self, goal) -> float:
         """Mean competence of the k stored goals nearest to ``goal``; with k or fewer
@@ -66,8 +89,30 @@ class InterestModel:
 
     def add(self, goal, c: float) -> None:
         """Store a scored goal (without touching the module interest)."""
-        n = len(self)
-        if n == self._c.shape[0]:
-            self._c = np.concatenate([self._c, np.empty(n)])
         self._goals.add(goal)
-        self._c[n] = c
+        self._store(c)
+
+
+class GlobalProgress(GoalSpace):
+    """Global progress: the module interest is |mean of the second half - mean of the first
+    half| of the last ``window`` competences (0 with fewer than 2), where the goals were
+    does not matter. The 2016 code's interest model had this mode beside the local one."""
+
+    def __init__(self, low, high, window: int = 200, floor: float = 0.1):
+        super().__init__(low, high, floor)
+        self.window = int(window)
+
+    @property
+    def interest(self) -> float:
+        n = self._n
+        if n < 2:
+            return 0.0
+        recent = self._c[max(0, n - self.window): n]
+        half = len(recent) // 2
+        return abs(float(np.mean(recent[half:])) - float(np.mean(recent[:half])))
+
+    def update(self, goal, reached) -> tuple[float, float]:
+        """Score and store a goal: returns (competence, the module interest after it)."""
+        c = self.competence(goal, reached)
+        self._store(c)
+        return c, self.interest
