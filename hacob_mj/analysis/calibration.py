@@ -232,8 +232,9 @@ def noise_shift(ref: dict[str, np.ndarray], form: dict | None = None, sigma: flo
 def halving_floor(ref: dict[str, np.ndarray], form: dict | None = None, draws: int = 2000, seed: int = SEED,
                   curves: np.ndarray | None = None) -> float:
     """How often the rule as it is, with nothing chosen on the trials, is within 3 of the
-    authors in every condition of both halves of a random stratified halving: the bound
-    the authors' own verdicts put on any fold of 25 trials per condition."""
+    authors in every condition of both halves of a random stratified halving: what the
+    authors' own verdicts leave this rule on folds of 25 trials per condition, before any
+    choosing on 150 trials makes it worse."""
     v = rule_verdicts(ref, curves, form)
     label = ref["label"].astype(bool)
     cond = ref["condition"].astype(str)
