@@ -22,6 +22,8 @@ def test_built_package_carries_and_finds_its_data(tmp_path):
     data = tmp_path / "hacob_mj" / "_data"
     assert {p.name for p in (data / "models").iterdir()} >= {"planar_tools.xml", "arm3d_tools.xml"}
     assert {p.stem for p in (data / "tasks").glob("*.toml")} >= {"cogsci2016", "quick", "smoke"}
+    assert (tmp_path / "hacob_mj" / "analysis" / "waves_bias.json").is_file()   # the report's bias column
+    assert (tmp_path / "hacob_mj" / "reference" / "authors.npz").is_file()      # hacob-mj fidelity
     # stray folders of the same names beside the package (as in a site-packages) are not
     # mistaken for its data
     for stray in ("models", "tasks"):
