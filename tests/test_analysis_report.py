@@ -47,7 +47,9 @@ def test_analyze_writes_every_file_with_the_documented_shape(suite, tmp_path):
     assert list(report["conditions"]) == list(CONDITIONS)        # the paper's order
     for cond, c in on_disk["conditions"].items():
         assert c["trials"] == 3 and c["iterations"] == N - 100
-        assert set(c["exploration"]) == {"hand", "stick_1", "stick_2", "object", "box"}
+        assert set(c["exploration"]) == {"hand", "stick_1", "stick_2", "object", "box", "box_authors"}
+        for t in c["per_trial"]:     # the authors' count: "no box" is one of the boxes reached
+            assert t["exploration"]["box_authors"] == t["exploration"]["box"] + 1
         for q in c["exploration"].values():
             assert set(q) >= {"median", "q1", "q3"} and q["q1"] <= q["median"] <= q["q3"]
         assert isinstance(c["waves_valid"], int) and isinstance(c["abrupt_changes_median"], float)
@@ -60,11 +62,12 @@ def test_analyze_writes_every_file_with_the_documented_shape(suite, tmp_path):
     hand = [on_disk["conditions"][c]["exploration"]["hand"]["median"] for c in CONDITIONS]
     assert hand == sorted(hand)
     tests = on_disk["tests"]
-    assert len(tests) == 15 * 6 and set(tests[0]) >= {"measure", "a", "b", "u", "p", "stars"}
+    assert len(tests) == 15 * 7 and set(tests[0]) >= {"measure", "a", "b", "u", "p", "stars"}
     t = next(t for t in tests if t["measure"] == "hand" and {t["a"], t["b"]} == {"F-RmB", "H-P-AMB-CTC"})
     assert t["u"] in (0.0, 9.0) and t["stars"] == ("*" if t["p"] < 0.05 else "")
     md = (out / "report.md").read_text()
-    assert "| H-P-AMB-CTC | 3 | 3 | 100 | +0.0 ± 0.4 | 79 |" in md and "Fig. 5" in md
+    # 3 of 3: Wilson's 95 % interval is [43.9, 100]
+    assert "| H-P-AMB-CTC | 3 | 3 | 100 [44, 100] | +0.0 ± 0.4 | 79 |" in md and "Fig. 5" in md
     # the rule's measured bias (waves_bias.json) for 3 trials: per 100 x 3 / 100
     bias = on_disk["conditions"]["H-GR-AMB"]["waves_rule_bias"]
     assert bias["bias"] == pytest.approx(0.12) and bias["sd"] == pytest.approx(3.3 * 0.03 ** 0.5, abs=0.01)
@@ -154,3 +157,42 @@ def test_a_measure_that_breaks_on_a_good_trial_is_not_reported_as_a_bad_file(tmp
     monkeypatch.setattr(trials, "criteria", broken)
     with pytest.raises(ValueError, match="^a bug in a measure$"):
         analyze(tmp_path, skip_bad=True)
+
+
+def _report(conds, tests=(), iterations=100_000):
+    """A report with only what the findings read."""
+    return {"iterations": iterations, "tests": list(tests), "conditions": conds}
+
+
+def _cond(trials=50, valid=0, object_median=0.0, abrupt=0.0):
+    from hacob_mj.analysis.stats import binomial_ci
+    return {"trials": trials, "waves_valid": valid, "waves_valid_pct": 100.0 * valid / trials,
+            "waves_valid_ci": list(binomial_ci(valid, trials)), "waves_rule_bias": None,
+            "exploration": {"object": {"median": object_median}}, "abrupt_changes_median": abrupt}
+
+
+def test_findings_say_which_hold_and_by_how_much():
+    from hacob_mj.analysis.findings import findings
+    conds = {"H-RMB": _cond(valid=30, object_median=1000, abrupt=2),      # paper 60 of 100: 60 % = 60 %
+             "H-P-AMB": _cond(valid=20, object_median=1200, abrupt=2),    # paper 70 %: 40 % is far off
+             "H-GR-AMB": _cond(valid=3, object_median=300, abrupt=5),
+             "H-P-AMB-CTC": _cond(valid=40, object_median=1100, abrupt=1)}
+    tests = [{"measure": "abrupt_changes", "a": "H-GR-AMB", "b": c, "p": 1e-5} for c in ("H-RMB", "H-P-AMB")]
+    tests += [{"measure": "abrupt_changes", "a": "H-P-AMB-CTC", "b": "H-GR-AMB", "p": 0.01}]
+    order, waves, gr = findings(_report(conds, tests))
+    assert order["verdict"] == "holds"          # 1200 > 1100 > 1000 > 300, as 2440 > 2340 > 2235 > 1238
+    assert "Ours / paper: H-P-AMB 1200 / 2440 = 0.49" in order["text"]
+    rows = {r["condition"]: r for r in waves["rows"]}
+    assert rows["H-RMB"]["fisher_p"] == 1.0 and rows["H-P-AMB"]["fisher_p"] < 0.001
+    assert waves["verdict"] == "partly" and "H-P-AMB 40 % [28, 54] against 70 % (-30 points" in waves["text"]
+    assert "beyond what the trial counts explain" in waves["text"]
+    assert gr["verdict"] == "partly"            # the largest median, but p = 0.01 against CTC, not < 1e-4
+    conds["H-RMB"]["exploration"]["object"]["median"] = 1150    # above H-P-AMB-CTC's 1100: out of order
+    order, _, gr = findings(_report(conds, tests + [{"measure": "object", "a": "H-P-AMB-CTC", "b": "H-RMB",
+                                                     "p": 0.3}]))
+    assert order["verdict"] == "does not hold" and "H-RMB above H-P-AMB-CTC (p = 0.3)" in order["text"]
+    conds["H-GR-AMB"]["abrupt_changes_median"] = 2
+    assert findings(_report(conds, tests))[2]["verdict"] == "does not hold"
+    short = findings(_report(conds, tests, iterations=30_000))
+    assert [f["verdict"] for f in short] == ["not comparable"] * 3
+    assert findings(_report({"F-RmB": _cond()}))[0]["verdict"] == "no data"

@@ -1,8 +1,9 @@
 """The paper's measures, the overlapping-waves rule, statistics, figures and the report.
 
-Data flow one way: trial file -> measures (behaviour, abrupt changes, exploration, tool
-choices, interests) -> statistics and figures -> report. Every measure reads the world's
-layout from its ``WorldSpec``, never from hard-coded indices.
+Data flow one way: trial file -> summary (reduce.py takes the measures: behaviour, abrupt
+changes, exploration, tool choices, interests; summary.py is its file) -> statistics and
+figures -> report. Every measure reads the world's layout from its ``WorldSpec``, never
+from hard-coded indices.
 """
 from .abrupt import abrupt_changes, trial_abrupt_changes
 from .behaviour import CATEGORIES, behaviour, behaviour_curves, late_percentages
@@ -13,10 +14,10 @@ from .waves import criteria as waves_criteria
 from .waves import overlapping_waves
 
 
-def analyze(run_dir, out=None, skip_bad: bool = False) -> dict:
+def analyze(run_dir, out=None, skip_bad: bool = False, sensitivity=None) -> dict:
     """See ``hacob_mj.analysis.report.analyze`` (imported lazily: it loads matplotlib)."""
     from .report import analyze as _analyze
-    return _analyze(run_dir, out, skip_bad=skip_bad)
+    return _analyze(run_dir, out, skip_bad=skip_bad, sensitivity=sensitivity)
 
 
 __all__ = ["CATEGORIES", "abrupt_changes", "analyze", "behaviour", "behaviour_curves", "exploration",

@@ -1,5 +1,7 @@
-"""``analyze(run_dir, out)``: every trial file under a run directory -> report.json,
-report.md and the paper's figures (Table 1, Fig. 3-6), next to the published values."""
+"""``analyze(run_dir, out)``: every trial under a folder (trial files, their summaries, or a
+mix) -> report.json, report.md and the paper's figures (Table 1, Fig. 3-6), beside the
+published values, with a written comparison of the paper's findings (findings.py) and,
+given the sensitivity suites' trials, their table and figure (sensitivity.py)."""
 from __future__ import annotations
 
 import os
@@ -8,24 +10,17 @@ from pathlib import Path
 import numpy as np
 
 from ..experiment.atomic import write_atomic, write_json_atomic
-from . import figures
+from . import figures, findings, published
 from .behaviour import CATEGORIES
 from .calibration import expected_bias, load_bias
-from .stats import pairwise
-from .trials import PATTERN, TrialSummary, check_comparable, find_trial_files, load_summaries
+from .fidelity import load_reference
+from .report_md import render_markdown
+from .stats import binomial_ci, pairwise
+from .trials import PATTERN, TrialSummary, check_comparable, find_inputs, load_summaries
 
-PAPER_ORDER = ("F-RmB", "F-RGB", "H-RMB", "H-P-AMB", "H-GR-AMB", "H-P-AMB-CTC")
-# Table 1 of the paper: trials validating the criteria (of 100) and median abrupt changes
-PUBLISHED = {
-    "F-RmB": {"waves_valid": 0, "abrupt_changes_median": 0},
-    "F-RGB": {"waves_valid": 0, "abrupt_changes_median": 1},
-    "H-RMB": {"waves_valid": 60, "abrupt_changes_median": 2},
-    "H-P-AMB": {"waves_valid": 70, "abrupt_changes_median": 2},
-    "H-GR-AMB": {"waves_valid": 7, "abrupt_changes_median": 6},
-    "H-P-AMB-CTC": {"waves_valid": 79, "abrupt_changes_median": 1},
-}
-PUBLISHED_TRIALS = 100
-PAPER_ITERATIONS = 100_000
+# kept here for the code that imported them from the report
+PAPER_ORDER, PUBLISHED = published.PAPER_ORDER, published.TABLE1
+PUBLISHED_TRIALS, PAPER_ITERATIONS = published.PUBLISHED_TRIALS, published.PAPER_ITERATIONS
 WAVES_RULE = (
     "Each curve is read as its median over consecutive 2000-iteration windows, then as the running "
     "median of three windows, so that a spike shorter than two windows does not count. A curve has "
@@ -36,11 +31,21 @@ WAVES_RULE = (
     "between consecutive windows."
 )
 ABRUPT = "abrupt_changes"
+CI_LEVEL = 0.95
 
 
-def _order(names) -> list[str]:
+def order(names) -> list[str]:
+    """The paper's conditions in its order, then the others by name."""
     known = [c for c in PAPER_ORDER if c in names]
     return known + sorted(set(names) - set(known))
+
+
+def group(summaries: list[TrialSummary]) -> dict[str, list[TrialSummary]]:
+    """Trials by label, in the paper's order, each label's trials by seed."""
+    by_cond: dict[str, list[TrialSummary]] = {}
+    for s in sorted(summaries, key=lambda s: (s.condition, s.seed, str(s.path))):
+        by_cond.setdefault(s.condition, []).append(s)
+    return {c: by_cond[c] for c in order(by_cond)}
 
 
 def _quartiles(values) -> dict[str, float]:
@@ -53,9 +58,17 @@ def _rule_bias(condition: str, trials: int, data: dict) -> dict | None:
     return None if b is None else {"bias": b[0], "sd": b[1]}
 
 
+def _timing(trials: list[TrialSummary]) -> dict:
+    timed = [t.timing for t in trials if t.timing and t.timing.get("wall_time_s") is not None]
+    cpu = [t["cpu_time_s"] for t in timed if t.get("cpu_time_s") is not None]
+    return {"trials_timed": len(timed), "wall_time_s": float(sum(t["wall_time_s"] for t in timed)),
+            "cpu_time_s": float(sum(cpu)) if len(cpu) == len(timed) else None}
+
+
 def _condition_entry(trials: list[TrialSummary], run_dir: Path, bias: dict) -> dict:
     measures = list(trials[0].exploration)
     at = trials[0].exploration_at
+    valid = int(sum(t.waves["valid"] for t in trials))
     return {
         "condition": trials[0].base_condition,
         "trials": len(trials),
@@ -63,120 +76,77 @@ def _condition_entry(trials: list[TrialSummary], run_dir: Path, bias: dict) -> d
         "bootstrap": trials[0].bootstrap,
         "seeds": [t.seed for t in trials],
         "exploration": {m: _quartiles([t.exploration[m] for t in trials]) for m in measures},
-        "waves_valid": int(sum(t.waves["valid"] for t in trials)),
-        "waves_valid_pct": float(100.0 * np.mean([t.waves["valid"] for t in trials])),
+        "waves_valid": valid,
+        "waves_valid_pct": 100.0 * valid / len(trials),
+        "waves_valid_ci": list(binomial_ci(valid, len(trials), CI_LEVEL)),
         "waves_rule_bias": _rule_bias(trials[0].base_condition, len(trials), bias),
         "abrupt_changes_median": float(np.median([t.abrupt_changes for t in trials])),
+        "abrupt_changes": _quartiles([t.abrupt_changes for t in trials]),
         "behaviour_late_pct": {c: float(np.mean([t.late_pct[c] for t in trials])) for c in CATEGORIES},
         "exploration_curve": {"episodes": at.tolist(),
                               **{m: np.median([t.exploration_curve[m] for t in trials], axis=0).tolist()
                                  for m in measures}},
+        "timing": _timing(trials),
         "per_trial": [{"file": os.path.relpath(t.path, run_dir), "seed": t.seed,
                        "waves_valid": bool(t.waves["valid"]), ABRUPT: t.abrupt_changes,
-                       "exploration": t.exploration} for t in trials],
+                       "exploration": t.exploration, "late_pct": t.late_pct} for t in trials],
     }
+
+
+def _published(reference: dict) -> dict:
+    return {"trials_per_condition": PUBLISHED_TRIALS, "iterations": PAPER_ITERATIONS, "table1": PUBLISHED,
+            "gr_abrupt_p": published.GR_ABRUPT_P, "fig5_medians": published.FIG5_MEDIANS,
+            "fig5_sources": published.FIG5_SOURCES,
+            "fig5_stars": [{"measure": m, "a": a, "b": b, "stars": s} for (m, a, b), s in published.FIG5_STARS.items()],
+            "late_pct": published.late_values(reference)}
 
 
 def build_report(summaries: list[TrialSummary], run_dir: Path) -> dict:
     check_comparable(summaries)
-    by_cond: dict[str, list[TrialSummary]] = {}
-    for s in sorted(summaries, key=lambda s: (s.condition, s.seed, str(s.path))):
-        by_cond.setdefault(s.condition, []).append(s)
-    names = _order(by_cond)
+    groups = group(summaries)
     bias = load_bias()
-    conditions = {c: _condition_entry(by_cond[c], run_dir, bias) for c in names}
+    conditions = {c: _condition_entry(trials, run_dir, bias) for c, trials in groups.items()}
     measures = list(summaries[0].exploration) + [ABRUPT]
-    samples = {c: {**{m: [t.exploration[m] for t in by_cond[c]] for m in measures[:-1]},
-                   ABRUPT: [t.abrupt_changes for t in by_cond[c]]} for c in names}
+    samples = {c: {**{m: [t.exploration[m] for t in trials] for m in measures[:-1]},
+                   ABRUPT: [t.abrupt_changes for t in trials]} for c, trials in groups.items()}
     first = summaries[0]
-    return {
+    report = {
         "run_dir": str(run_dir),
         "world": first.env,
         "iterations": first.iterations,
         "bootstrap": first.bootstrap,
         "conditions": conditions,
         "tests": pairwise(samples, measures),
-        "published": {"trials_per_condition": PUBLISHED_TRIALS, "table1": PUBLISHED,
-                      "exploration": "only shown as box plots (paper Fig. 5); no numbers published"},
+        "published": _published(load_reference()),
         "waves_rule": WAVES_RULE,
+        "inputs": {"trial_files": sum(s.source == s.path for s in summaries),
+                   "summaries": sum(s.source != s.path for s in summaries)},
+        "timing": _timing(summaries),
     }
-
-
-def _fmt(x: float) -> str:
-    return f"{x:g}" if float(x).is_integer() else f"{x:.1f}"
-
-
-def render_markdown(report: dict) -> str:
-    conds = report["conditions"]
-    lines = [
-        "# HACOB reproduction report", "",
-        f"Run directory: `{report['run_dir']}`; world `{report['world']}`; "
-        f"{report['iterations']} iterations after a {report['bootstrap']}-iteration bootstrap per trial.", "",
-        "## Table 1: behavioural analysis", "",
-        "Trials meeting the overlapping-waves criteria (automated rule, see below) and the median "
-        "number of abrupt changes; the paper ran 100 trials of 100 000 iterations per condition. "
-        "Rule bias: what the rule's count of this many trials differs from the authors' own verdicts, "
-        "measured held out on 300 of their (kinematic) trials, with its spread "
-        "(hacob_mj/analysis/waves_bias.json).", "",
-        "| condition | trials | criteria met | % | rule bias | paper (of 100) | median abrupt changes | paper |",
-        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
-    ]
-    for name, c in conds.items():
-        pub = PUBLISHED.get(name, {})
-        b = c.get("waves_rule_bias")
-        bias = "-" if b is None else f"{round(b['bias'], 1) + 0.0:+.1f} ± {b['sd']:.1f}"
-        lines.append(f"| {name} | {c['trials']} | {c['waves_valid']} | {c['waves_valid_pct']:.0f} | {bias} | "
-                     f"{pub.get('waves_valid', '-')} | {_fmt(c['abrupt_changes_median'])} | "
-                     f"{pub.get('abrupt_changes_median', '-')} |")
-    measures = list(next(iter(conds.values()))["exploration"])
-    lines += ["", "## Exploration (median [q1, q3] over trials)", "",
-              "The paper gives these only as box plots (its Fig. 5), not as numbers, so there is no "
-              "published value to put beside them; compare with the figure.", "",
-              "| condition | " + " | ".join(measures) + " |",
-              "| --- |" + " ---: |" * len(measures)]
-    for name, c in conds.items():
-        cells = [f"{_fmt(c['exploration'][m]['median'])} [{_fmt(c['exploration'][m]['q1'])}, "
-                 f"{_fmt(c['exploration'][m]['q3'])}]" for m in measures]
-        lines.append(f"| {name} | " + " | ".join(cells) + " |")
-    lines += ["", "## Behaviours in the last 20 % of iterations (mean %)", "",
-              "| condition | hand | stick | object |", "| --- | ---: | ---: | ---: |"]
-    for name, c in conds.items():
-        b = c["behaviour_late_pct"]
-        lines.append(f"| {name} | {b['hand']:.1f} | {b['stick']:.1f} | {b['object']:.1f} |")
-    lines += ["", "## Mann-Whitney U tests (two-sided)", "",
-              "Stars: * p<0.05, ** p<0.01, *** p<0.001, **** p<0.0001.", "",
-              "| measure | a | b | U | p | |", "| --- | --- | --- | ---: | ---: | --- |"]
-    for t in report["tests"]:
-        lines.append(f"| {t['measure']} | {t['a']} | {t['b']} | {t['u']:g} | {t['p']:.3g} | {t['stars']} |")
-    lines += ["", "## Overlapping-waves rule", "", report["waves_rule"], "",
-              "Cross-validated on the authors' own verdicts for 300 of their trials "
-              "(see docs/waves-calibration.md in the repository).", ""]
-    if report.get("figures"):
-        lines += ["## Figures", ""]
-        for name, files in report["figures"].items():
-            png = [f for f in files if f.endswith(".png")]
-            if png:
-                lines += [f"![{name}]({png[0]})", ""]
-    if report.get("notes"):
-        lines += ["## Notes", ""] + [f"- {n}" for n in report["notes"]] + [""]
-    if report.get("skipped"):
-        lines += ["## Skipped files", ""] + [f"- {s}" for s in report["skipped"]] + [""]
-    return "\n".join(lines)
+    report["findings"] = findings.findings(report)
+    return report
 
 
 def analyze(run_dir: str | os.PathLike, out: str | os.PathLike | None = None,
-            skip_bad: bool = False, files: list | None = None) -> dict:
-    """Analyse every trial file under ``run_dir`` (recursively), or only ``files`` (a
-    suite's planned trials), and write report.json, report.md and the figures into
-    ``out`` (default ``run_dir``). Returns the report.
+            skip_bad: bool = False, files: list | None = None,
+            sensitivity: str | os.PathLike | None = None) -> dict:
+    """Analyse every trial under ``run_dir`` (recursively: trial files, or their summaries
+    where the trial files are absent), or only ``files`` (a suite's planned trials), and
+    write report.json, report.md and the figures into ``out`` (default ``run_dir``).
+    ``sensitivity``: a folder of the sensitivity suites' trials, for their table and
+    figure. Returns the report.
 
     Trials of different lengths or worlds are refused (ValueError naming them); so are
     unreadable or incomplete files, unless ``skip_bad``, which lists them in the report.
     """
     run_dir = Path(run_dir)
-    files = find_trial_files(run_dir) if files is None else [Path(f) for f in files]
+    files = find_inputs(run_dir) if files is None else [Path(f) for f in files]
     if not files:
-        raise ValueError(f"no trial files ({PATTERN}) under {run_dir}")
+        raise ValueError(f"no trial files ({PATTERN}) or summaries under {run_dir}")
+    sens_trials = None
+    if sensitivity is not None:
+        from .sensitivity import load as load_sensitivity
+        sens_trials = load_sensitivity(sensitivity, skip_bad=skip_bad)   # checked before the long work
     summaries, skipped = load_summaries(files, skip_bad=skip_bad)
     if not summaries:
         raise ValueError(f"no readable trial file under {run_dir}: " + "; ".join(skipped))
@@ -185,6 +155,11 @@ def analyze(run_dir: str | os.PathLike, out: str | os.PathLike | None = None,
     out = Path(out) if out is not None else run_dir
     out.mkdir(parents=True, exist_ok=True)
     made, notes = figures.make_all(summaries, report, out)
+    if sens_trials is not None:
+        from .sensitivity import figure as sensitivity_figure, table as sensitivity_table
+        report["sensitivity"] = sensitivity_table(sens_trials, baseline_world=report["world"])
+        report["sensitivity"]["source"] = str(sensitivity)
+        made["sensitivity"] = sensitivity_figure(report["sensitivity"], out)
     if report["iterations"] < PAPER_ITERATIONS:
         notes.insert(0, f"Trials of {report['iterations']} iterations, the paper's of {PAPER_ITERATIONS}: the "
                         "overlapping-waves criteria and abrupt changes describe a whole development and are "

@@ -41,3 +41,18 @@ def pairwise(samples: dict[str, dict[str, list]], measures) -> list[dict]:
             u, p = mann_whitney(samples[a][measure], samples[b][measure])
             tests.append({"measure": measure, "a": a, "b": b, "u": u, "p": p, "stars": stars(p)})
     return tests
+
+
+def binomial_ci(k: int, n: int, level: float = 0.95) -> tuple[float, float]:
+    """Wilson score interval of a proportion k / n, in percent (scipy's binomtest)."""
+    from scipy.stats import binomtest
+    if isinstance(k, bool) or isinstance(n, bool) or not 0 <= int(k) <= int(n) or int(n) < 1:
+        raise ValueError(f"binomial_ci: need 0 <= k <= n and n >= 1, got k={k!r}, n={n!r}")
+    ci = binomtest(int(k), int(n)).proportion_ci(confidence_level=level, method="wilson")
+    return 100.0 * float(ci.low), 100.0 * float(ci.high)
+
+
+def fisher(k1: int, n1: int, k2: int, n2: int) -> float:
+    """Two-sided Fisher exact test of two proportions k1 / n1 and k2 / n2: p."""
+    from scipy.stats import fisher_exact
+    return float(fisher_exact([[k1, n1 - k1], [k2, n2 - k2]]).pvalue)

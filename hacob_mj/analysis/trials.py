@@ -1,40 +1,38 @@
-"""Finding trial files under a run directory and reducing each to what the report needs.
+"""Finding the trials under a folder, as trial files or their summaries, and reading each
+as a ``TrialSummary``: the measures the report and the figures use.
 
-A trial log of the paper's scale holds 100 100 outcomes; a suite holds hundreds of them.
-Each file is read once and reduced to its measures (a few kilobytes); the bulky arrays
-that single-trial figures need (ball positions, tool choices, interests) are kept only
-for one trial per condition, the one those figures show (``_detail_rank``).
+Every trial goes through its compact summary (summary.py): a trial file is reduced to one
+(reduce.py), a summary file is read as it is. The report therefore sees the same values
+from trial files, from summaries alone, or from a mix. A trial file whose summary lies
+beside it is not read when the summary is of that trial (same identity: world, condition,
+label, seed, iterations, configuration, version), only its meta is.
 """
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from .. import envs
 from ..experiment import log as trial_log
-from .abrupt import trial_abrupt_changes
-from .behaviour import BIN, OBJECT, behaviour, behaviour_curves, late_percentages
-from .exploration import exploration_curves
-from .tools import interests_over_time, tool_choice_map
+from . import summary as sfile
+from .reduce import UnusableTrial, check_length, read_timing, reduce
 from .waves import criteria
+from .abrupt import trial_abrupt_changes
 
 PATTERN = "trial-*.npz"
-CURVE_POINTS = 101   # exploration-vs-iterations checkpoints (0 %, 1 %, .., 100 % of episodes)
-MIN_EPISODES = 2 * BIN   # the waves rule needs two points of the behaviour curves
+BOX, BOX_AUTHORS = "box", "box_authors"
 
-
-class UnusableTrial(ValueError):
-    """A readable trial file the measures cannot use (too short, unknown world, outcomes
-    of another shape): the report names it. Any other error while measuring is a bug and
-    is not caught."""
+__all__ = ["PATTERN", "TrialSummary", "UnusableTrial", "check_comparable", "find_inputs", "find_trial_files",
+           "from_summary", "load_summaries"]
 
 
 @dataclass
 class TrialSummary:
-    path: Path
+    path: Path                     # the trial file (which a summary may stand in for: then absent)
+    source: Path                   # the file read: the trial file or its summary
+    summary: sfile.Summary
     env: str
     condition: str                 # the suite's label (the condition name unless relabelled)
     base_condition: str            # the learner's condition name
@@ -46,99 +44,121 @@ class TrialSummary:
     pct: np.ndarray                # (3, bins) hand / stick / object %
     abrupt_changes: int
     waves: dict
-    exploration: dict[str, int]
-    exploration_at: np.ndarray     # episodes
+    exploration: dict[str, int]    # at the end of the trial
+    exploration_at: np.ndarray     # checkpoints (episodes)
     exploration_curve: dict[str, np.ndarray]
     late_pct: dict[str, float]
-    detail: dict = field(default_factory=dict)   # bulky arrays, for the figure trial only
+    timing: dict | None
+
+    @property
+    def meta(self) -> dict:
+        return self.summary.meta
+
+    @property
+    def config(self) -> dict:
+        return self.summary.meta["trial"].get("config", {})
+
+
+def from_summary(summary: sfile.Summary, path: Path, source: Path) -> TrialSummary:
+    """The measures of one trial, from its summary alone (the waves verdict and abrupt
+    changes are recomputed from the behaviour counts: the rule as it is now).
+    UnusableTrial if the trial is too short for the measures."""
+    meta, spec, trial = summary.meta, summary.meta["spec"], summary.meta["trial"]
+    check_length(int(trial["n"]), path)
+    counts = summary["behaviour"]
+    bins, bin_size = counts.shape[0], int(spec["bin"])
+    pct = counts.T.astype(float) * (100.0 / bin_size)
+    centres = (np.arange(bins) + 0.5) * bin_size
+    at = summary["checkpoints"]
+    curves = {m: summary["exploration"][:, j].astype(np.int64) for j, m in enumerate(spec["measures"])}
+    if BOX in curves:   # the authors counted "no box" among the boxes reached (issue 12)
+        first = meta.get("no_box_first")
+        curves[BOX_AUTHORS] = curves[BOX] + (at > first if first is not None else np.zeros(at.shape, bool))
+    late = meta["late"]
+    late_counts = np.asarray(late["counts"], dtype=float)
+    return TrialSummary(
+        path=path, source=source, summary=summary, env=trial["env"],
+        condition=str(trial.get("label", trial["condition"])), base_condition=str(trial["condition"]),
+        seed=int(trial.get("seed", -1)), iterations=int(trial.get("iterations", trial["n"])),
+        bootstrap=int(trial.get("bootstrap", 0)), n=int(trial["n"]), centres=centres, pct=pct,
+        abrupt_changes=trial_abrupt_changes(pct), waves=criteria(centres, *pct),
+        exploration={m: int(c[-1]) for m, c in curves.items()}, exploration_at=at, exploration_curve=curves,
+        late_pct={name: float(late_counts[k] / late["episodes"] * 100.0) for k, name in enumerate(spec["categories"])},
+        timing=meta.get("timing"),
+    )
 
 
 def find_trial_files(run_dir: str | os.PathLike) -> list[Path]:
-    """Every ``trial-*.npz`` under ``run_dir``, recursively, in a stable order (timing
-    sidecars and manifests are other names and are not matched)."""
+    """Every trial file ``trial-*.npz`` under ``run_dir``, recursively, in a stable order
+    (summaries, timing sidecars and manifests are not matched)."""
     run_dir = Path(run_dir)
     if not run_dir.is_dir():
         raise FileNotFoundError(f"run directory {run_dir} does not exist or is not a directory")
-    return sorted(p for p in run_dir.rglob(PATTERN) if p.is_file())
+    return sorted(p for p in run_dir.rglob(PATTERN) if p.is_file() and not sfile.is_summary(p))
 
 
-def summarize(log: trial_log.TrialLog, path: Path, keep_detail: bool = False) -> TrialSummary:
-    meta = log.meta
-    for key in ("env", "condition"):
-        if key not in meta:
-            raise UnusableTrial(f"{path}: trial meta has no {key!r}")
-    try:
-        spec = envs.spec(meta["env"])
-    except (KeyError, ValueError) as err:      # an unknown world, or one that cannot be imported
-        raise UnusableTrial(f"{path}: {err.args[0]}") from None
-    s = np.asarray(log.s)
-    if s.ndim != 2 or s.shape[1] != spec.sensory_dim:
-        raise UnusableTrial(f"{path}: outcomes have shape {s.shape}, world {spec.name!r} has {spec.sensory_dim} dims")
-    if log.n < MIN_EPISODES:
-        raise UnusableTrial(f"{path}: too short to analyse: {log.n} episodes, the measures need at least "
-                            f"{MIN_EPISODES} (two bins of {BIN} for the behaviour curves)")
-    codes = behaviour(s, spec.behaviour)
-    centres, pct = behaviour_curves(codes)
-    iterations = int(meta.get("iterations", log.n))
-    at = np.unique(np.linspace(0, log.n, CURVE_POINTS).round().astype(np.int64))   # ends at n
-    curves = exploration_curves(s, spec, at)
-    summary = TrialSummary(
-        path=path, env=spec.name, condition=str(meta.get("label", meta["condition"])),
-        base_condition=str(meta["condition"]), seed=int(meta.get("seed", -1)),
-        iterations=iterations, bootstrap=int(meta.get("bootstrap", 0)), n=log.n,
-        centres=centres, pct=pct, abrupt_changes=trial_abrupt_changes(pct),
-        waves=criteria(centres, *pct), exploration={name: int(c[-1]) for name, c in curves.items()},
-        exploration_at=at, exploration_curve=curves,
-        late_pct=late_percentages(codes, iterations),
-    )
-    if keep_detail:
-        ix, iy = spec.exploration["object"]
-        summary.detail = {"object": s[:, [ix, iy]].astype(np.float32),
-                          "object_moved": codes == OBJECT,
-                          "interests": interests_over_time(log, spec),
-                          "tools": tool_choice_map(log, spec),
-                          "bounds": spec.exploration_bounds}
-    return summary
+def find_inputs(run_dir: str | os.PathLike) -> list[Path]:
+    """Every trial under ``run_dir``: its trial file, or its summary where the trial file
+    is absent (a folder of committed summaries)."""
+    trials = find_trial_files(run_dir)
+    have = set(trials)
+    alone = [p for p in Path(run_dir).rglob("trial-*" + sfile.SUFFIX)
+             if p.is_file() and sfile.trial_path(p) not in have]
+    return sorted(trials + alone)
 
 
-def _detail_rank(s: TrialSummary) -> tuple:
-    """The single-trial figures show the trial that moved the ball most (lowest seed on
-    ties): the paper's Fig. 3 and 6 illustrate object exploration and tool choice."""
-    return (-int(s.detail["object_moved"].sum()), s.seed, str(s.path))
+def _read(path: Path) -> tuple[sfile.Summary | trial_log.TrialLog, Path, Path]:
+    """(the summary, or the trial log to reduce; the trial path; the file read) of one
+    input. ValueError: unreadable or incomplete."""
+    if sfile.is_summary(path):
+        return sfile.load(path), sfile.trial_path(path), path
+    beside = sfile.summary_path(path)
+    if beside.is_file():
+        meta = trial_log.read_meta(path)
+        try:
+            summary = sfile.load(beside)
+        except ValueError:
+            summary = None         # unreadable or of another version: the trial file is read
+        if summary is not None and sfile.identity(summary.meta["trial"]) == sfile.identity(meta):
+            return summary, path, beside
+    return trial_log.load(path), path, path
 
 
 def load_summaries(files: list[Path], skip_bad: bool = False) -> tuple[list[TrialSummary], list[str]]:
-    """Summaries of the readable trials and the names of the others (with why).
+    """The trials of ``files`` (trial files or summaries) and the names of the others
+    (with why).
 
     Unless ``skip_bad``, any unreadable, incomplete or unusable file (``UnusableTrial``:
-    too short, say) is an error naming all of them.
+    too short, say), or a trial given twice (two summaries of one trial), is an error
+    naming all of them.
     """
-    summaries: list[TrialSummary] = []
+    out: list[TrialSummary] = []
     bad: list[str] = []
-    best: dict[str, TrialSummary] = {}
+    seen: dict[str, Path] = {}
     for path in files:
+        path = Path(path)
         try:
-            log = trial_log.load(path)          # ValueError naming the file: not a whole trial log
+            summary, trial, source = _read(path)
         except ValueError as err:
             bad.append(str(err))
             continue
-        try:
-            summary = summarize(log, path, keep_detail=True)
-        except UnusableTrial as err:            # any other error of a measure is a bug: raised
+        try:                                # any other error of a measure is a bug: raised
+            if isinstance(summary, trial_log.TrialLog):
+                summary = reduce(summary, trial, timing=read_timing(trial))
+            t = from_summary(summary, trial, source)
+        except UnusableTrial as err:
             bad.append(str(err))
             continue
-        held = best.get(summary.condition)
-        if held is None or _detail_rank(summary) < _detail_rank(held):
-            if held is not None:
-                held.detail = {}
-            best[summary.condition] = summary
-        else:
-            summary.detail = {}
-        summaries.append(summary)
+        key = sfile.identity(t.meta["trial"])
+        if key in seen:
+            bad.append(f"{path}: the same trial as {seen[key]} (world, condition, seed, iterations, configuration)")
+            continue
+        seen[key] = path
+        out.append(t)
     if bad and not skip_bad:
-        raise ValueError(f"{len(bad)} trial file(s) cannot be analysed (unreadable, incomplete or too short):\n  "
-                         + "\n  ".join(bad))
-    return summaries, bad
+        raise ValueError(f"{len(bad)} trial file(s) cannot be analysed (unreadable, incomplete, too short or "
+                         "repeated):\n  " + "\n  ".join(bad))
+    return out, bad
 
 
 def check_comparable(summaries: list[TrialSummary]) -> None:

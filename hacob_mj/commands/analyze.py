@@ -1,15 +1,19 @@
 """``hacob-mj analyze RUN_DIR [--out DIR]``: the paper's measures, tests and figures for
-every trial file under RUN_DIR (report.md, report.json, fig*.png/pdf)."""
+every trial under RUN_DIR, from its trial file or its summary (report.md, report.json,
+fig*.png/pdf), with the sensitivity suites' table and figure given ``--sensitivity``."""
 from __future__ import annotations
 
 
 def add_parser(sub) -> None:
     p = sub.add_parser("analyze", help="measures, statistics and figures of the trials under a run directory")
-    p.add_argument("run_dir", metavar="RUN_DIR", help="directory searched recursively for trial-*.npz")
+    p.add_argument("run_dir", metavar="RUN_DIR",
+                   help="directory searched recursively for trial-*.npz and their summaries (trial-*.summary.npz)")
     p.add_argument("--out", metavar="DIR", help="where to write the report and figures (default: RUN_DIR)")
     p.add_argument("--skip-bad", action="store_true",
                    help="analyse the readable trials and list unreadable or incomplete ones in the report "
                         "(default: refuse, naming them)")
+    p.add_argument("--sensitivity", metavar="DIR",
+                   help="the sensitivity suites' trials or summaries (tasks/sensitivity*.toml): adds their table and figure")
     p.set_defaults(func=main)
 
 
@@ -19,13 +23,15 @@ def main(args) -> int:
 
     if args.out and Path(args.out).exists() and not Path(args.out).is_dir():
         raise ValueError(f"--out {args.out} is a file; the report goes into a folder")
-    report = analyze(args.run_dir, args.out, skip_bad=args.skip_bad)
+    report = analyze(args.run_dir, args.out, skip_bad=args.skip_bad, sensitivity=args.sensitivity)
     out = Path(args.out or args.run_dir)
     print(f"{'condition':<14} {'trials':>6} {'waves':>6} {'abrupt':>7}  late hand/stick/object %")
     for name, c in report["conditions"].items():
         late = c["behaviour_late_pct"]
         print(f"{name:<14} {c['trials']:>6} {c['waves_valid']:>6} {c['abrupt_changes_median']:>7g}  "
               f"{late['hand']:.1f}/{late['stick']:.1f}/{late['object']:.1f}")
+    for f in report["findings"]:
+        print(f"{f['finding']}: {f['verdict']}")
     for bad in report.get("skipped", []):
         print(f"skipped: {bad}")
     print(f"wrote {out / 'report.md'}, {out / 'report.json'} and "

@@ -125,6 +125,18 @@ def load(path: str | os.PathLike) -> TrialLog:
     return log
 
 
+def read_meta(path: str | os.PathLike) -> dict:
+    """The meta of a trial file, without reading its arrays (ValueError if unreadable)."""
+    path = Path(path)
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            if "meta" not in data.files:
+                raise ValueError(f"{path}: not a trial log (missing meta)")
+            return json.loads(str(data["meta"]))
+    except (OSError, zipfile.BadZipFile, EOFError, json.JSONDecodeError) as err:
+        raise ValueError(f"{path}: unreadable trial file ({err})") from err
+
+
 def is_complete(path: str | os.PathLike) -> bool:
     try:
         load(path)

@@ -1,0 +1,157 @@
+"""report.md from a report (report.py): the findings, Table 1, Fig. 5's numbers and the
+late behaviours, each beside the paper's, then every test, the sensitivity suites, the
+waves rule and the figures."""
+from __future__ import annotations
+
+from . import published
+
+TODO = "TODO"        # a published value not transcribed (published.py says which exist)
+MEASURE_NAMES = {"hand": "hand", "stick_1": "stick 1", "stick_2": "stick 2", "object": "object",
+                 "box": "boxes (ours)", "box_authors": "boxes (authors' count)"}
+
+
+def _fmt(x: float) -> str:
+    return f"{x:g}" if float(x).is_integer() else f"{x:.1f}"
+
+
+def _p(p: float) -> str:
+    return f"{p:.2g}" if p >= 1e-4 else "<1e-4"
+
+
+def _findings(report: dict) -> list[str]:
+    lines = ["## The paper's findings", "",
+             "Generated from the numbers below (hacob_mj/analysis/findings.py).", ""]
+    for f in report["findings"]:
+        lines.append(f"- **{f['finding']}: {f['verdict']}.** {f['text']}")
+    return lines + [""]
+
+
+def _table1(report: dict) -> list[str]:
+    conds = report["conditions"]
+    by_c = {r["condition"]: r for f in report["findings"] if f["finding"].startswith("overlapping")
+            for r in f.get("rows", [])}
+    lines = [
+        "## Table 1: behavioural analysis", "",
+        "Trials meeting the overlapping-waves criteria (automated rule, see below) with a 95 % Wilson "
+        "interval, and the number of abrupt changes (median [q1, q3]); the paper ran 100 trials of "
+        "100 000 iterations per condition. Fisher: exact test of our count against the paper's. Rule bias: "
+        "what the rule's count of this many trials differs from the authors' own verdicts, measured held "
+        "out on 300 of their (kinematic) trials, with its spread (hacob_mj/analysis/waves_bias.json).", "",
+        "| condition | trials | criteria met | % [95 % CI] | rule bias | paper (of 100) | Fisher p "
+        "| abrupt changes | paper |",
+        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
+    ]
+    for name, c in conds.items():
+        pub = published.TABLE1.get(name, {})
+        b = c.get("waves_rule_bias")
+        bias = "-" if b is None else f"{round(b['bias'], 1) + 0.0:+.1f} ± {b['sd']:.1f}"
+        lo, hi = c["waves_valid_ci"]
+        fisher = by_c.get(name)
+        a = c["abrupt_changes"]
+        lines.append(f"| {name} | {c['trials']} | {c['waves_valid']} | {c['waves_valid_pct']:.0f} [{lo:.0f}, {hi:.0f}] "
+                     f"| {bias} | {pub.get('waves_valid', '-')} | {_p(fisher['fisher_p']) if fisher else '-'} "
+                     f"| {_fmt(a['median'])} [{_fmt(a['q1'])}, {_fmt(a['q3'])}] | {pub.get('abrupt_changes_median', '-')} |")
+    return lines + [""]
+
+
+def _exploration(report: dict) -> list[str]:
+    conds = report["conditions"]
+    measures = list(next(iter(conds.values()))["exploration"])
+    medians = report["published"]["fig5_medians"]
+    lines = ["## Exploration (Fig. 5): median [q1, q3] over trials, paper's median in brackets", "",
+             "Cells of the 100 x 100 grid reached by the final position of each item, and boxes reached. "
+             "The authors counted \"no box\" as one of the boxes reached (their F-RmB median of 2 is one "
+             "box plus none): *boxes (authors' count)* is ours counted that way, and it is the one put "
+             "beside the paper and drawn in Fig. 5; *boxes (ours)* leaves \"none\" out. "
+             f"{TODO}: a paper median not transcribed from Fig. 5 (its text gives none; sources: "
+             + "; ".join(f"{m}: {s}" for m, s in report["published"]["fig5_sources"].items()) + ").", "",
+             "| condition | " + " | ".join(MEASURE_NAMES.get(m, m) for m in measures) + " |",
+             "| --- |" + " ---: |" * len(measures)]
+    for name, c in conds.items():
+        cells = []
+        for m in measures:
+            q = c["exploration"][m]
+            cell = f"{_fmt(q['median'])} [{_fmt(q['q1'])}, {_fmt(q['q3'])}]"
+            if m in medians and name in medians[m]:
+                pub = medians[m][name]
+                cell += f" ({TODO})" if pub is None else f" ({_fmt(pub)})"
+            cells.append(cell)
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    return lines + [""]
+
+
+def _fig5_tests(report: dict, pairs) -> list[str]:
+    stars = {(s["measure"], s["a"], s["b"]): s["stars"] for s in report["published"]["fig5_stars"]}
+    lines = ["## Fig. 5's comparisons: Mann-Whitney stars, ours beside the paper's", "",
+             f"Stars: * p<0.05, ** p<0.01, *** p<0.001, **** p<0.0001; blank: not significant. {TODO}: the "
+             "paper's stars for that pair are not transcribed.", "",
+             "| measure | a | b | ours: p | ours | paper |", "| --- | --- | --- | ---: | --- | --- |"]
+    from .figures import FIG5_MEASURES
+    for t in report["tests"]:
+        if t["measure"] in FIG5_MEASURES and ((t["a"], t["b"]) in pairs or (t["b"], t["a"]) in pairs):
+            pub = stars.get((t["measure"], t["a"], t["b"]), stars.get((t["measure"], t["b"], t["a"]), TODO))
+            lines.append(f"| {t['measure']} | {t['a']} | {t['b']} | {_p(t['p'])} | {t['stars'] or 'ns'} | {pub} |")
+    return lines + [""]
+
+
+def _late(report: dict) -> list[str]:
+    late = report["published"]["late_pct"]
+    lines = ["## Behaviours in the last 20 % of iterations (mean %), ours / paper", "",
+             "| condition | hand | stick | object | paper's values from |", "| --- | ---: | ---: | ---: | --- |"]
+    for name, c in report["conditions"].items():
+        b, pub = c["behaviour_late_pct"], late.get(name)
+        cells = [f"{b[k]:.1f} / {pub['pct'][k]:.1f}" if pub else f"{b[k]:.1f} / -" for k in ("hand", "stick", "object")]
+        lines.append(f"| {name} | " + " | ".join(cells) + f" | {pub['source'] if pub else '-'} |")
+    return lines + [""]
+
+
+def _all_tests(report: dict) -> list[str]:
+    lines = ["## Every Mann-Whitney U test (two-sided)", "",
+             "| measure | a | b | U | p | |", "| --- | --- | --- | ---: | ---: | --- |"]
+    for t in report["tests"]:
+        lines.append(f"| {t['measure']} | {t['a']} | {t['b']} | {t['u']:g} | {t['p']:.3g} | {t['stars']} |")
+    return lines + [""]
+
+
+def _sensitivity(report: dict) -> list[str]:
+    from .sensitivity import markdown
+    return markdown(report["sensitivity"]) + [""]
+
+
+def _inputs(report: dict) -> list[str]:
+    i, t = report["inputs"], report["timing"]
+    line = (f"Read {i['trial_files']} trial file(s) and {i['summaries']} summary file(s). "
+            f"The trials took {t['wall_time_s'] / 3600:.2f} h of wall time")
+    line += (f" and {t['cpu_time_s'] / 3600:.2f} h of CPU time" if t["cpu_time_s"] is not None else "")
+    line += f" ({t['trials_timed']} trials timed)."
+    return [line, ""]
+
+
+def render_markdown(report: dict) -> str:
+    from .figures import fig5_pairs
+    conds = report["conditions"]
+    lines = [
+        "# HACOB reproduction report", "",
+        f"Run directory: `{report['run_dir']}`; world `{report['world']}`; "
+        f"{report['iterations']} iterations after a {report['bootstrap']}-iteration bootstrap per trial; "
+        f"{sum(c['trials'] for c in conds.values())} trials.", "",
+    ]
+    lines += _inputs(report) + _findings(report) + _table1(report) + _exploration(report)
+    lines += _fig5_tests(report, fig5_pairs(list(conds))) + _late(report)
+    if report.get("sensitivity"):
+        lines += _sensitivity(report)
+    lines += _all_tests(report)
+    lines += ["## Overlapping-waves rule", "", report["waves_rule"], "",
+              "Cross-validated on the authors' own verdicts for 300 of their trials "
+              "(see docs/waves-calibration.md in the repository).", ""]
+    if report.get("figures"):
+        lines += ["## Figures", ""]
+        for name, files in report["figures"].items():
+            png = [f for f in files if f.endswith(".png")]
+            if png:
+                lines += [f"![{name}]({png[0]})", ""]
+    if report.get("notes"):
+        lines += ["## Notes", ""] + [f"- {n}" for n in report["notes"]] + [""]
+    if report.get("skipped"):
+        lines += ["## Skipped files", ""] + [f"- {s}" for s in report["skipped"]] + [""]
+    return "\n".join(lines)

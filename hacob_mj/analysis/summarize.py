@@ -1,0 +1,100 @@
+"""``summarize(run_dir, out)``: the summaries of every trial file under a folder, written
+beside them or into another folder with the same layout (``results/<study>/summaries``).
+
+Idempotent: a summary already there for the same trial is left as it is; one beside its
+trial file is copied rather than recomputed. Everything is checked before anything is
+written: a summary in ``out`` of a *different* trial at the same place (another world,
+other iterations) is refused unless ``overwrite``. Summaries under ``run_dir`` whose
+trial file is absent are copied too, so folders of summaries can be merged.
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..experiment import log as trial_log
+from ..experiment.atomic import write_atomic
+from . import summary as sfile
+from .reduce import write_summary
+from .trials import find_inputs
+
+
+@dataclass
+class SummarizeOutcome:
+    written: list[Path] = field(default_factory=list)     # reduced from trial files
+    copied: list[Path] = field(default_factory=list)      # summaries copied as they were
+    kept: list[Path] = field(default_factory=list)        # already up to date
+    bad: list[str] = field(default_factory=list)          # unreadable or incomplete trial files
+
+
+def _identity(path: Path) -> str | None:
+    """The identity of the summary at ``path``, or None if there is none readable."""
+    try:
+        return sfile.identity(sfile.load(path).meta["trial"])
+    except (ValueError, FileNotFoundError):
+        return None
+
+
+def summarize(run_dir: str | os.PathLike, out: str | os.PathLike | None = None, *, overwrite: bool = False,
+              progress: bool = True) -> SummarizeOutcome:
+    run_dir = Path(run_dir)
+    out = Path(out) if out is not None else run_dir
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"--out {out} is a file; summaries go into a folder")
+    inputs = find_inputs(run_dir)      # FileNotFoundError naming a missing run_dir
+    if not inputs:
+        raise ValueError(f"no trial files (trial-*.npz) or summaries under {run_dir}")
+    result = SummarizeOutcome()
+    plan, conflicts = [], []
+    for path in inputs:
+        rel = path.relative_to(run_dir)
+        if sfile.is_summary(path):
+            dest, source = out / rel, path            # copied as it is
+            if dest.resolve() == path.resolve():
+                continue                              # a summary in its own folder: nothing to do
+            want = _identity(path)
+            if want is None:
+                result.bad.append(f"{path}: unreadable summary, or of another format version")
+                continue
+        else:
+            dest = out / sfile.summary_path(rel)
+            try:
+                want = sfile.identity(trial_log.read_meta(path))
+            except ValueError as err:
+                result.bad.append(str(err))
+                continue
+            beside = sfile.summary_path(path)         # copied if it is this trial's, else reduced
+            source = beside if beside != dest and _identity(beside) == want else None
+        have = _identity(dest) if dest.exists() else None
+        if have == want:
+            result.kept.append(dest)
+        elif have is not None and not overwrite:
+            conflicts.append(f"{dest} summarises another trial than {path}")
+        else:
+            plan.append((path, source, dest))
+    if conflicts:
+        raise ValueError(f"{len(conflicts)} summary file(s) in {out} belong to other trials, e.g. {conflicts[0]}; "
+                         "use another --out, or --overwrite to replace them")
+    bar = None
+    if progress and plan:
+        from tqdm import tqdm
+        bar = tqdm(total=len(plan), unit="trial", desc="summaries")
+    try:
+        for path, source, dest in plan:
+            try:
+                if source is not None:
+                    data = source.read_bytes()
+                    write_atomic(dest, lambda fh: fh.write(data))
+                    result.copied.append(dest)
+                else:
+                    write_summary(path, dest=dest)
+                    result.written.append(dest)
+            except ValueError as err:       # a trial file whose meta reads but whose arrays do not
+                result.bad.append(str(err))
+            if bar is not None:
+                bar.update(1)
+    finally:
+        if bar is not None:
+            bar.close()
+    return result

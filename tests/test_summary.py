@@ -1,0 +1,193 @@
+"""The trial summary: what it holds (known answers on hand-built trials), its file (round
+trip, refusals), `hacob-mj summarize`, and the report from summaries alone being the
+report from the trial files."""
+import json
+import shutil
+
+import numpy as np
+import pytest
+
+from hacob_mj import cli
+from hacob_mj.analysis import summary as sfile
+from hacob_mj.analysis.reduce import reduce, write_summary
+from hacob_mj.analysis.summarize import summarize
+from hacob_mj.analysis.synthetic import synthetic_log, waves_codes
+from hacob_mj.analysis.trials import find_inputs, from_summary, load_summaries
+
+N = 3_100        # 31 bins of 100
+
+
+def known_log(seed=0):
+    """Codes, boxes, ball positions and tool choices whose summary is known exactly."""
+    codes = np.zeros(N, int)
+    codes[1000:1050] = 1                                   # bin 10: 50 stick episodes
+    codes[2000:2030] = 2                                   # bin 20: 30 object episodes
+    codes[3050:] = 1                                       # bin 30, the last: 50 stick episodes
+    boxes = np.zeros(N, int)
+    boxes[[2001, 2002, 2500]] = [3, 3, 7]
+    ball = np.tile([0.0, 1.2], (N, 1))
+    ball[2000:2030] = [[-1.5, -1.5]] * 10 + [[0.5, 0.5]] * 20
+    goals = np.array([[0.50, 0.50], [0.51, 0.51], [-1.0, 1.0]])
+    log = synthetic_log(codes, seed=seed, positions={"object": ball}, boxes=boxes,
+                        tool_choices=(np.array([150, 160, 2900]), goals, np.array([3, 6, 3])))
+    log.babbling_module[100:200] = 4                       # bin 1: module 4 babbles throughout
+    return log
+
+
+def test_summary_holds_the_known_counts(tmp_path):
+    s = sfile.load(sfile.save(reduce(known_log(), tmp_path / "trial-0.npz"), tmp_path / "trial-0.summary.npz"))
+    b = s["behaviour"]
+    assert b.shape == (31, 3) and b.dtype == np.uint8
+    assert b[10].tolist() == [50, 50, 0] and b[20].tolist() == [70, 0, 30] and b[30].tolist() == [50, 50, 0]
+    assert b.sum() == N
+    cols = s.meta["spec"]["module_columns"]
+    assert cols == [-1, 1, 2, 3, 4, 5, 6]
+    assert s["modules"][0].tolist() == [100, 0, 0, 0, 0, 0, 0]           # the bootstrap
+    assert s["modules"][1, cols.index(4)] == 100 and s["modules"][2, cols.index(1)] == 100
+    assert s["interests"].shape == (31, 6) and s["interests"].dtype == np.float32
+    assert s["checkpoints"].tolist() == [0, 1000, 2000, 3000, 3100]
+    box = s.meta["spec"]["measures"].index("box")
+    assert s["exploration"][:, box].tolist() == [0, 0, 0, 2, 2]          # boxes 3 and 7, after episode 2000
+    assert s.meta["no_box_first"] == 0
+    # ball: 3 cells (rest, and the two places it was moved to), counts add up to the episodes
+    assert sorted(s["ball_counts"].tolist()) == [10, 20, N - 30]
+    assert s["ball_cells"][np.argmin(s["ball_counts"])] == 12 * 100 + 12    # (-1.5, -1.5): cell (12, 12)
+    # tools: (0.50, 0.50) and (0.51, 0.51) share cell (62, 62), one choice of each tool there
+    assert s.meta["spec"]["tool_options"] == [3, 6]
+    assert s["tool_cells"].tolist() == [25 * 100 + 75, 62 * 100 + 62] and s["tool_counts"].tolist() == [[1, 0], [1, 1]]
+    late = s.meta["late"]
+    assert late["episodes"] == 600 and late["counts"] == [550, 50, 0]     # the last 20 % of 3000 iterations
+    assert s.meta["trial"]["seed"] == 0 and s.meta["trial"]["file"] == "trial-0.npz"
+    assert s.meta["waves"]["rule"]["window"] == 2000.0 and s.meta["waves"]["valid"] is False
+
+
+def test_summary_measures_are_the_trials(tmp_path):
+    """The report's measures of a summary: those of the trial, recomputed from its counts."""
+    codes = waves_codes(12_100, 1500, 5000, seed=3)
+    log = synthetic_log(codes, seed=3)
+    t = from_summary(reduce(log, tmp_path / "trial-3.npz"), tmp_path / "trial-3.npz", tmp_path / "trial-3.npz")
+    from hacob_mj.analysis import behaviour_curves, late_percentages, overlapping_waves
+    centres, pct = behaviour_curves(codes)
+    assert np.array_equal(t.centres, centres) and np.allclose(t.pct, pct, atol=1e-12)
+    assert t.waves["valid"] is overlapping_waves(centres, *pct) is True
+    assert t.late_pct == pytest.approx(late_percentages(codes, 12_000))
+    assert t.exploration["box_authors"] == t.exploration["box"] + 1
+
+
+def test_summary_files_are_checked_and_named(tmp_path):
+    path = sfile.save(reduce(known_log(), tmp_path / "trial-0.npz"), tmp_path / "trial-0.summary.npz")
+    good = path.read_bytes()
+    path.write_bytes(good[: len(good) // 2])
+    with pytest.raises(ValueError, match=f"{path}: unreadable summary"):
+        sfile.load(path)
+    summary = sfile.load(sfile.save(reduce(known_log(), tmp_path / "trial-0.npz"), path))
+    summary.meta["format_version"] = 99
+    np.savez(path, **summary.arrays, meta=np.array(json.dumps(summary.meta)))
+    with pytest.raises(ValueError, match="format version 99; this package reads version 1"):
+        sfile.load(path)
+    summary.meta["format_version"] = 1
+    arrays = dict(summary.arrays, behaviour=summary["behaviour"][:-1])
+    with pytest.raises(ValueError, match=r"behaviour has shape \(30, 3\), its meta says \(31, 3\)"):
+        sfile.save(sfile.Summary(summary.meta, arrays), path)
+    trial = known_log().save(tmp_path / "trial-1.npz")
+    with pytest.raises(ValueError, match="not a trial summary"):
+        sfile.load(trial)
+    with pytest.raises(ValueError, match="ends in .npz"):
+        sfile.summary_path(tmp_path / "trial-1.summary.npz")
+
+
+def test_a_summary_does_not_count_as_a_trial_file(tmp_path):
+    trial = known_log().save(tmp_path / "A" / "trial-0.npz")
+    write_summary(trial)
+    alone = tmp_path / "B" / "trial-4.summary.npz"
+    alone.parent.mkdir()
+    shutil.copy(sfile.summary_path(trial), alone)
+    assert find_inputs(tmp_path) == [trial, alone]
+    # two summaries of one trial are one trial given twice
+    with pytest.raises(ValueError, match="trial-4.summary.npz: the same trial as .*trial-0.npz"):
+        load_summaries(find_inputs(tmp_path))
+
+
+def write_trials(root, conditions=("F-RGB", "H-RMB", "H-P-AMB", "H-P-AMB-CTC"), seeds=(0, 1, 2), n=12_100):
+    rng = np.random.default_rng(1)
+    for ci, cond in enumerate(conditions):
+        for seed in seeds:
+            hier = cond.startswith("H-")
+            codes = waves_codes(n, 1500, 5000 + 100 * seed, seed=seed) if hier else np.zeros(n, int)
+            k = 50 if hier else 0
+            tools = (np.sort(rng.integers(100, n, k)), rng.uniform(-2, 2, (k, 2)), rng.choice([3, 6], k))
+            synthetic_log(codes, condition=cond, seed=seed, tool_choices=tools,
+                          positions={"hand": rng.uniform(-2, 2, (n, 2)) * 0.2 * (ci + 1)},
+                          boxes=np.where(rng.uniform(size=n) < 0.01, rng.integers(1, 11, n), 0)
+                          ).save(root / cond / f"trial-{seed}.npz")
+            (root / cond / f"trial-{seed}.timing.json").write_text(
+                json.dumps({"wall_time_s": 10.0 + seed, "cpu_time_s": 9.0 + seed, "host": "h"}))
+    return root
+
+
+def _without_inputs(report):
+    return {k: v for k, v in report.items() if k not in ("run_dir", "inputs")}
+
+
+def test_the_report_from_summaries_alone_is_the_report_from_trial_files(tmp_path, capsys):
+    from hacob_mj.analysis import analyze
+    trials = write_trials(tmp_path / "trials")
+    assert cli.main(["summarize", str(trials), "--out", str(tmp_path / "sums"), "--no-progress"]) == 0
+    assert "12 summaries written from trial files, 0 copied, 0 already up to date" in capsys.readouterr().out
+    assert not list(trials.rglob("*.summary.npz"))         # --out: nothing beside the trial files
+    # a mixed folder: some trials as files, the others as summaries only
+    mixed = tmp_path / "mixed"
+    shutil.copytree(trials, mixed)
+    for cond in ("H-RMB", "H-P-AMB"):
+        for p in (mixed / cond).glob("trial-*.npz"):
+            p.unlink()
+            shutil.copy(tmp_path / "sums" / cond / (p.stem + ".summary.npz"), p.parent)
+    from_trials = analyze(trials, tmp_path / "r_trials")
+    from_sums = analyze(tmp_path / "sums", tmp_path / "r_sums")
+    assert from_trials["inputs"] == {"trial_files": 12, "summaries": 0}
+    assert from_sums["inputs"] == {"trial_files": 0, "summaries": 12}
+    on_disk = [json.loads((tmp_path / r / "report.json").read_text()) for r in ("r_trials", "r_sums")]
+    assert _without_inputs(on_disk[0]) == _without_inputs(on_disk[1])
+    # the mixed folder's report, without drawing its figures again
+    from hacob_mj.analysis.report import build_report
+    mixed_report = build_report(load_summaries(find_inputs(mixed))[0], mixed)
+    assert mixed_report["inputs"] == {"trial_files": 6, "summaries": 6}
+    assert json.loads(json.dumps(_without_inputs(mixed_report))) == \
+        {k: v for k, v in _without_inputs(on_disk[0]).items() if k not in ("figures", "notes", "skipped")}
+    assert on_disk[0]["conditions"]["H-P-AMB"]["waves_valid"] == 3          # not an empty report
+    assert on_disk[0]["timing"] == {"trials_timed": 12, "wall_time_s": 12 * 11.0, "cpu_time_s": 12 * 10.0}
+    for r in ("r_trials", "r_sums"):
+        made = sorted(p.name for p in (tmp_path / r).glob("*.png"))
+        assert made == ["exploration_curves.png", "fig3_interests.png", "fig4_behaviours.png",
+                        "fig5_exploration.png", "fig6_tool_choice.png", "fig_headline.png"]
+    md = [(tmp_path / r / "report.md").read_text().split("\n", 4)[4] for r in ("r_trials", "r_sums")]
+    assert md[0].split("## The paper")[1] == md[1].split("## The paper")[1]
+
+
+def test_summarize_is_idempotent_copies_and_refuses_other_trials(tmp_path, capsys):
+    trials = write_trials(tmp_path / "trials", conditions=("H-RMB",), seeds=(0, 1), n=N)
+    first = summarize(trials, progress=False)                          # beside the trial files
+    assert len(first.written) == 2 and not first.copied
+    before = {p: p.read_bytes() for p in trials.rglob("*.summary.npz")}
+    again = summarize(trials, progress=False)
+    assert len(again.kept) == 2 and not again.written and not again.copied
+    assert {p: p.read_bytes() for p in trials.rglob("*.summary.npz")} == before
+    out = tmp_path / "results"
+    copied = summarize(trials, out, progress=False)                    # the summaries beside are copied
+    assert len(copied.copied) == 2 and (out / "H-RMB" / "trial-0.summary.npz").read_bytes() == \
+        before[trials / "H-RMB" / "trial-0.summary.npz"]
+    # a summary of another trial at the same place in --out: refused, nothing written
+    other = write_trials(tmp_path / "other", conditions=("H-RMB",), seeds=(0, 1, 2), n=N)
+    (other / "H-RMB" / "trial-0.npz").write_bytes(
+        synthetic_log(np.zeros(N + 100, int), condition="H-RMB").save(tmp_path / "x.npz").read_bytes())
+    assert cli.main(["summarize", str(other), "--out", str(out), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "1 summary file(s)" in err and "H-RMB/trial-0.summary.npz summarises another trial" in err
+    assert "--overwrite" in err and not (out / "H-RMB" / "trial-2.summary.npz").exists()
+    assert cli.main(["summarize", str(other), "--out", str(out), "--overwrite", "--no-progress"]) == 0
+    assert "2 summaries written from trial files, 0 copied, 1 already up to date" in capsys.readouterr().out
+    # a broken trial file is named, the others are summarised, the exit code says so
+    (other / "H-RMB" / "trial-1.npz").write_bytes(b"not a zip")
+    assert cli.main(["summarize", str(other), "--no-progress"]) == 1
+    assert "skipped: " in capsys.readouterr().out and (other / "H-RMB" / "trial-2.summary.npz").exists()
+    assert cli.main(["summarize", str(tmp_path / "missing")]) == 2
