@@ -44,7 +44,8 @@ def outside(tmp_path, monkeypatch):
 
 
 def files(out):
-    return {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(Path(out).glob("*/trial-*.npz"))}
+    return {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(Path(out).glob("*/trial-*.npz"))
+            if not p.name.endswith(".summary.npz")}
 
 
 def test_the_imported_world_and_condition(outside):

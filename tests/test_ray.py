@@ -29,7 +29,8 @@ conditions = ["F-RmB", "H-P-AMB", "H-P-AMB-CTC",
 
 
 def files(out):
-    return {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(Path(out).glob("*/trial-*.npz"))}
+    return {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(Path(out).glob("*/trial-*.npz"))
+            if not p.name.endswith(".summary.npz")}
 
 
 def test_ray_gives_the_same_files_as_the_process_pool(tmp_path, monkeypatch):

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from hacob_mj import THREAD_VARS
+from hacob_mj.analysis.reduce import write_summary
 from hacob_mj.experiment import log as trial_log
 from hacob_mj.experiment import suite as S
 from hacob_mj.experiment.lock import exclusive_lock
@@ -56,7 +57,8 @@ def run(suite, out, **kw):
 
 
 def files(out):
-    return {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(Path(out).glob("*/trial-*.npz"))}
+    return {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(Path(out).glob("*/trial-*.npz"))
+            if not p.name.endswith(".summary.npz")}
 
 
 def test_plan_is_seed_major_with_folders_per_label():
@@ -69,7 +71,16 @@ def test_inspect_missing_done_broken_conflict(tmp_path):
     task = plan(make_suite(), fake_config)[0]
     assert inspect_trial(task, tmp_path)[0] == "missing"
     path = fake_trial(task, lambda n: None).save(tmp_path / task.relpath)
+    state, why = inspect_trial(task, tmp_path)      # complete, but a trial is done with its summary
+    assert state == "unsummarised" and "trial-0.summary.npz: missing" in why
+    write_summary(path)
     assert inspect_trial(task, tmp_path) == ("done", "")
+    # the summary of another trial at its place is not its summary
+    other_task = plan(make_suite(), fake_config)[2]
+    other = fake_trial(other_task, lambda n: None).save(tmp_path / "other" / "trial-1.npz")
+    (tmp_path / "A" / "trial-0.summary.npz").write_bytes(write_summary(other).read_bytes())
+    assert inspect_trial(task, tmp_path)[0] == "unsummarised"
+    write_summary(path)
     other = plan(make_suite(iterations=21), fake_config)[0]
     state, why = inspect_trial(other, tmp_path)
     assert state == "conflict" and "iterations" in why
@@ -115,6 +126,53 @@ def test_corrupted_and_truncated_files_are_rerun(tmp_path):
     again = run(make_suite(), out)
     assert (again.done, again.reused) == (2, 4)
     assert files(out) == good and not list(out.glob("*/.*.tmp"))
+
+
+def test_each_trial_gets_its_summary_and_resume_writes_a_missing_one(tmp_path):
+    from hacob_mj.analysis import summary as sfile
+    out = tmp_path / "run"
+    run(make_suite(), out)
+    for rel in files(out):
+        trial, beside = out / rel, sfile.summary_path(out / rel)
+        summary = sfile.load(beside)
+        assert sfile.identity(summary.meta["trial"]) == sfile.identity(trial_log.load(trial).meta)
+        timing = json.loads(trial_log.timing_path(trial).read_text())
+        assert summary.meta["timing"] == {k: timing[k] for k in ("wall_time_s", "cpu_time_s", "host")}
+        # the worker's summary is the one `summarize` makes of the file
+        assert write_summary(trial, dest=tmp_path / "again.npz").read_bytes() == beside.read_bytes()
+    trials = files(out)
+    (out / "A" / "trial-1.summary.npz").unlink()                 # killed between the two files
+    (out / "B" / "trial-2.summary.npz").write_bytes(b"broken")
+    again = run(make_suite(), out)
+    assert (again.done, again.reused) == (0, 6) and files(out) == trials     # no trial ran again
+    for rel in ("A/trial-1.npz", "B/trial-2.npz"):
+        assert sfile.load(sfile.summary_path(out / rel)).meta["trial"]["seed"] == int(rel[-5])
+
+
+def test_cli_runs_slices_of_seeds(tmp_path, monkeypatch, capsys):
+    from hacob_mj.cli import main
+    monkeypatch.setattr(S, "DEFAULT_TRIAL", FAKE)
+    suite = tmp_path / "four.toml"
+    suite.write_text('world = "planar_tools_kinematic"\niterations = 10\ntrials = 4\nconditions = ["H-RMB"]\n')
+    out = tmp_path / "out"
+    common = ["--out", str(out), "--workers", "2", "--no-progress", "--no-report"]
+    assert main(["run", str(suite), "--seeds", "1-2", *common]) == 0
+    assert "1 conditions x 2 trials (seeds 1-2) x 10 iterations" in capsys.readouterr().err
+    assert sorted(files(out)) == ["H-RMB/trial-1.npz", "H-RMB/trial-2.npz"]
+    assert main(["run", str(suite), "--seeds", "0,2-3", *common]) == 0
+    assert "1 of 3 trials already complete" in capsys.readouterr().err
+    assert sorted(files(out)) == [f"H-RMB/trial-{s}.npz" for s in range(4)]
+    assert json.loads((out / "manifest.json").read_text())["seeds"] == [0, 2, 3]
+    before = files(out)
+    for seeds, message in (("3-1", "the range '3-1' runs backwards (write 1-3)"),
+                           ("2,x", "'x' is not a seed or a range A-B"),
+                           ("1,1", "seed(s) 1 given twice"),
+                           ("3-5", "suite 'four' has no seed 4-5 (its seeds: 0-3; --trials N plans seeds 0..N-1)")):
+        assert main(["run", str(suite), "--seeds", seeds, *common]) == 2
+        assert f"--seeds: {message}" in capsys.readouterr().err
+    assert files(out) == before
+    assert main(["run", str(suite), "--trials", "6", "--seeds", "4-5", *common]) == 0
+    assert sorted(files(out))[-2:] == ["H-RMB/trial-4.npz", "H-RMB/trial-5.npz"]
 
 
 def test_complete_files_of_another_plan_are_not_overwritten_silently(tmp_path):
@@ -275,7 +333,7 @@ def test_sigkill_mid_run_then_resume_gives_the_same_bytes(tmp_path):
         time.sleep(0.1)
     assert not _alive(proc.pid), "worker processes outlived the killed run"
 
-    present = sorted(out.glob("*/trial-*.npz"))
+    present = sorted(p for p in out.glob("*/trial-*.npz") if not p.name.endswith(".summary.npz"))
     assert 3 <= len(present) < 10
     for p in present:  # nothing that looks like a trial file is anything but a whole one
         assert trial_log.is_complete(p), p

@@ -137,3 +137,19 @@ def test_list_command_shows_worlds_conditions_suites(capsys):
     for word in ("planar_tools_kinematic", "H-P-AMB-CTC", "cogsci2016", "quick", "smoke"):
         assert word in out
     assert "INVALID" not in out
+
+
+def test_seed_slices_parse_and_restrict_the_suite():
+    from hacob_mj.experiment.suite_file import format_seeds, parse_seeds
+    assert parse_seeds("10-19") == tuple(range(10, 20)) and parse_seeds(" 0, 5,7-8 ") == (0, 5, 7, 8)
+    assert format_seeds((9, 0, 1, 2, 5, 7, 8)) == "0-2, 5, 7-9"
+    for text, message in (("", "give seeds as A-B"), ("10-", "'10-' is not a seed"), ("-1", "'-1' is not a seed"),
+                          ("4-2", "runs backwards"), ("1-3,3", "seed(s) 3 given twice"),
+                          ("0-100000", "more than 100000 seeds")):
+        with pytest.raises(ValueError, match=re.escape(message)):
+            parse_seeds(text)
+    paper = suite_file.load_suite("cogsci2016")
+    assert paper.with_seeds(parse_seeds("50-59")).seeds == tuple(range(50, 60))
+    assert paper.with_seeds((7, 3)).seeds == (3, 7)                     # in the suite's order
+    with pytest.raises(ValueError, match=r"has no seed 100-101 \(its seeds: 0-99"):
+        paper.with_seeds(parse_seeds("98-101"))

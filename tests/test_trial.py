@@ -110,6 +110,8 @@ def test_cli_trial(tmp_path, capsys):
     meta = L.load(out).meta
     assert meta["config"]["nn_tie_rule"] == "first" and meta["config"]["epsilon"] == 0.2
     assert L.timing_path(out).exists()
+    from hacob_mj.analysis import summary as sfile
+    assert sfile.load(tmp_path / "runs" / "trial-7.summary.npz").meta["trial"]["seed"] == 7
     rc = cli(["trial", "--env", KIN, "--condition", "H-P-AMB", "--iterations", "3",
               "--out", str(tmp_path / "x.npz"), "--set", "k=zero", "--no-progress"])
     assert rc == 2 and "'k' must be an integer" in capsys.readouterr().err

@@ -2,8 +2,9 @@
 then the suite's report (``hacob-mj analyze``).
 
 Rerunning the same command skips the trials already complete and reruns the missing or
-broken ones; the results are the same bytes whether the suite ran in one go or in pieces,
-with any number of workers.
+broken ones; the results are the same bytes whether the suite ran in one go or in pieces
+(``--seeds`` slices, into one folder or several), with any number of workers. Each trial
+file gets its summary beside it (``trial-<seed>.summary.npz``), what a study commits.
 """
 from __future__ import annotations
 
@@ -18,6 +19,8 @@ def add_parser(sub) -> None:
                    help="a suite name (see `hacob-mj list`) or the path of a suite .toml file")
     p.add_argument("--trials", type=int, metavar="N",
                    help="trials per condition instead of the suite's (seeds 0..N-1)")
+    p.add_argument("--seeds", metavar="SEEDS",
+                   help="run only these of the suite's seeds, a slice: 10-19, 0,5,7 or 0-9,20-29 (after --trials)")
     p.add_argument("--iterations", type=int, metavar="N", help="iterations per trial instead of the suite's")
     p.add_argument("--workers", type=int, metavar="N",
                    help="parallel trials (default: every core here; with Ray: as many as the cluster takes)")
@@ -48,13 +51,16 @@ def _report(out: Path, files: list[Path]) -> int:
 def main(args) -> int:
     from ..experiment.pool import available_cores
     from ..experiment.suite import run_suite
-    from ..experiment.suite_file import load_suite
+    from ..experiment.suite_file import format_seeds, load_suite, parse_seeds
 
     if args.address and args.executor != "ray":
         raise ValueError("--address is for --executor ray")
+    seeds = parse_seeds(args.seeds) if args.seeds is not None else None   # before the suite: a typo first
     suite = load_suite(args.suite)
     if args.trials is not None:
         suite = suite.with_trials(args.trials)
+    if seeds is not None:
+        suite = suite.with_seeds(seeds)
     if args.iterations is not None:
         suite = suite.with_iterations(args.iterations)
     out = Path(args.out) if args.out else Path("runs") / suite.name
@@ -64,8 +70,8 @@ def main(args) -> int:
     where = f"{workers} worker process(es)" if args.executor == "process" else \
         f"Ray ({args.address or 'local'}{f', {workers} at a time' if workers else ''})"
     n = len(suite.conditions) * len(suite.seeds)
-    print(f"{suite.name}: {len(suite.conditions)} conditions x {len(suite.seeds)} trials x "
-          f"{suite.iterations} iterations on {suite.world} = {n} trials -> {out} ({where})",
+    print(f"{suite.name}: {len(suite.conditions)} conditions x {len(suite.seeds)} trials (seeds "
+          f"{format_seeds(suite.seeds)}) x {suite.iterations} iterations on {suite.world} = {n} trials -> {out} ({where})",
           file=sys.stderr)
     try:
         outcome = run_suite(suite, out, workers=workers, executor=args.executor,

@@ -26,7 +26,8 @@ def add_parser(sub) -> None:
     p.add_argument("--condition", required=True, help=f"one of {', '.join(CONDITIONS)}")
     p.add_argument("--iterations", type=int, default=100000, help="iterations after the bootstrap (default 100000)")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--out", required=True, help="the .npz to write (a .timing.json goes beside it)")
+    p.add_argument("--out", required=True,
+                   help="the .npz to write (its .timing.json and .summary.npz go beside it)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a condition field, e.g. --set nn_tie_rule=random (repeatable)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -34,13 +35,18 @@ def add_parser(sub) -> None:
 
 
 def main(args) -> int:
+    from ..analysis.reduce import write_summary
+    from ..analysis.summary import summary_path
     from ..experiment.atomic import check_writable
     from ..experiment.log import timing_path
     from ..experiment.trial import run_trial
     check_writable(args.out, "--out")        # before the trial, not after it
+    summary = summary_path(args.out)         # ValueError unless a .npz name
     check_writable(timing_path(args.out), "--out's timing file")
+    check_writable(summary, "--out's summary")
     trial = run_trial(args.env, args.condition, args.iterations, args.seed,
                       overrides=parse_set(args.set), progress=not args.no_progress)
     path = trial.save(args.out)
-    print(f"{path}: {trial.log.n} episodes in {trial.wall_time_s:.1f} s")
+    write_summary(path)
+    print(f"{path}: {trial.log.n} episodes in {trial.wall_time_s:.1f} s; summary {summary}")
     return 0

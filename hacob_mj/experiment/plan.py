@@ -2,9 +2,13 @@
 output folder already holds.
 
 Resume relies only on the trial files, never on the manifest: a trial is done when its
-file is complete (``log.load`` reads it) and its meta says it is the planned trial (world,
-condition, label, seed, iterations, configuration). A complete file of a *different* plan
-(say, other iterations) is a 'conflict', for the caller to refuse or overwrite. Files are
+file is complete (``log.load`` reads it), its meta says it is the planned trial (world,
+condition, label, seed, iterations, configuration) and its summary beside it is the
+summary of that trial (``analysis.summary``). A planned trial whose summary is missing or
+stale (a run killed between the two files, or trials run before summaries existed) is
+'unsummarised': its summary is written from the file, the trial is not run again. A
+complete file of a *different* plan (say, other iterations) is a 'conflict', for the
+caller to refuse or overwrite. Files are
 only ever written whole (temp + rename, see atomic.py), so a killed run leaves complete
 trials or no file, plus temporaries that ``clean_stale_temporaries`` removes.
 """
@@ -62,8 +66,8 @@ def _canonical(obj) -> str:
 
 
 def inspect_trial(task: TrialTask, out_dir: Path) -> tuple[str, str]:
-    """('done' | 'missing' | 'broken' | 'conflict', why). 'conflict' is a complete trial of
-    another plan."""
+    """('done' | 'unsummarised' | 'missing' | 'broken' | 'conflict', why). 'conflict' is a
+    complete trial of another plan; 'unsummarised' a planned trial without its summary."""
     path = Path(out_dir) / task.relpath
     if not path.exists():
         return "missing", ""
@@ -77,6 +81,10 @@ def inspect_trial(task: TrialTask, out_dir: Path) -> tuple[str, str]:
         have = meta.get(key, meta.get("condition")) if key == "label" else meta.get(key)
         if _canonical(have) != _canonical(want):
             return "conflict", f"{path}: its {key} is {_canonical(have)[:200]}, planned {_canonical(want)[:200]}"
+    from ..analysis.reduce import up_to_date
+    from ..analysis.summary import summary_path
+    if not up_to_date(summary_path(path), meta):
+        return "unsummarised", f"{summary_path(path)}: missing, unreadable or not the summary of {path.name}"
     return "done", ""
 
 

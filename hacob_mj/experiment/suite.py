@@ -2,8 +2,9 @@
 rest in parallel, keep a manifest.
 
 Layout of a run folder ``DIR``: ``DIR/<label>/trial-<seed>.npz`` (the trial log, a pure
-function of its inputs), ``DIR/<label>/trial-<seed>.timing.json`` (wall time, host) and
-``DIR/manifest.json`` (manifest.py).
+function of its inputs), ``DIR/<label>/trial-<seed>.timing.json`` (wall time, host),
+``DIR/<label>/trial-<seed>.summary.npz`` (what the report needs, a few kB:
+analysis/summary.py) and ``DIR/manifest.json`` (manifest.py).
 
 The pieces, one job each: ``plan`` (the trials, and which are done: resume relies on the
 files only), ``lock`` (one run per folder), ``worker`` (what runs one trial and writes its
@@ -27,6 +28,33 @@ from .plan import TrialTask, clean_stale_temporaries, inspect_trial, plan, plann
 from .pool import available_cores, run_processes
 from .suite_file import Suite
 from .worker import DEFAULT_TRIAL
+
+
+def _summarise(tasks, states, out_dir: Path, progress: bool, echo) -> None:
+    """Write the summaries of the complete trials that lack one (a run killed between a
+    trial file and its summary; trials run before summaries existed). A summary that cannot
+    be written leaves its trial to run again, where its error is reported."""
+    todo = [t for t in tasks if states[t.relpath][0] == "unsummarised"]
+    if not todo:
+        return
+    from ..analysis.reduce import write_summary
+    echo(f"{len(todo)} complete trial(s) without their summary: writing the summaries from the trial files")
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=len(todo), unit="trial", desc="summaries")
+    try:
+        for task in todo:
+            try:
+                write_summary(out_dir / task.relpath)
+                states[task.relpath] = ("done", "")
+            except ValueError as err:
+                echo(f"cannot summarise {task.relpath} ({err}): it runs again")
+            if bar is not None:
+                bar.update(1)
+    finally:
+        if bar is not None:
+            bar.close()
 
 
 @dataclass
@@ -72,6 +100,7 @@ def run_suite(suite: Suite, out_dir: str | os.PathLike, *, workers: int | None =
         if conflicts and not overwrite:
             raise ValueError(f"{out_dir}: {len(conflicts)} complete trial file(s) of another plan, "
                              f"e.g. {conflicts[0]}; use another --out, or --overwrite to replace them")
+        _summarise(tasks, states, out_dir, progress, echo)
         broken = [why for state, why in states.values() if state == "broken"]
         if broken:
             echo(f"{len(broken)} broken trial file(s) will be rerun, e.g. {broken[0]}")

@@ -1,7 +1,8 @@
 """What runs one trial, in a pool worker process or a Ray task: the worker protocol.
 
 ``execute(task, out_dir, trial_ref, on_progress)`` runs the trial function named by
-``trial_ref`` and writes the trial file and its timing sidecar; it never raises for a
+``trial_ref`` and writes the trial file, its timing sidecar and its summary (read back from
+the file written, so that it is the summary of the file's float32 values); it never raises for a
 failing trial, it returns a result dict (``status`` 'done' or 'failed', ``wall_time_s``,
 ``cpu_time_s``, ``host``, ``error``, ``traceback``) that the driver records. The trial
 function is named as "module:function" so that another process, or another machine, can
@@ -81,6 +82,8 @@ def execute(task: TrialTask, out_dir: str | os.PathLike, trial_ref: str,
         getattr(trial, "log", trial).save(path)
         trial_log.save_timing(path, wall, cpu_time_s=cpu, host=socket.gethostname(),
                               episodes=task.episodes)
+        from ..analysis.reduce import write_summary    # last: a trial is complete with its summary
+        write_summary(path)
         return {"status": "done", "wall_time_s": wall, "cpu_time_s": cpu, "host": socket.gethostname()}
     except Exception as err:  # noqa: BLE001 - reported, the suite goes on
         return {"status": "failed", "wall_time_s": time.perf_counter() - t0,
