@@ -22,7 +22,7 @@ from hacob_mj import THREAD_VARS  # noqa: E402 (no numpy import there)
 for _var in THREAD_VARS:
     os.environ.setdefault(_var, "1")
 
-COMMANDS = ("list", "trial", "run", "summarize", "analyze", "fidelity", "render", "bench")
+COMMANDS = ("list", "trial", "run", "summarize", "analyze", "compare", "fidelity", "render", "bench")
 EXIT_BAD_INPUT, EXIT_OS_ERROR, EXIT_SIMULATION = 2, 4, 5
 
 

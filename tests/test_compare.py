@@ -1,0 +1,52 @@
+"""`hacob-mj compare`: two studies' reports side by side, tested against each other."""
+import json
+
+import numpy as np
+import pytest
+
+from hacob_mj import cli
+from hacob_mj.analysis.report import build_report
+from hacob_mj.analysis.synthetic import synthetic_log, waves_codes
+from hacob_mj.analysis.trials import find_inputs, load_summaries
+
+N = 12_100
+
+
+def study(root, env, waves, seeds=(0, 1, 2), conditions=("H-RMB", "H-P-AMB")):
+    """report.json of synthetic trials in ``env`` (as `hacob-mj analyze` writes it)."""
+    for cond in conditions:
+        for seed in seeds:
+            codes = waves_codes(N, 1500, 5000, seed=seed) if waves else np.zeros(N, int)
+            synthetic_log(codes, env=env, condition=cond, seed=seed).save(root / "trials" / cond / f"trial-{seed}.npz")
+    report = build_report(load_summaries(find_inputs(root / "trials"))[0], root / "trials")
+    (root / "report.json").write_text(json.dumps(report))
+    return root
+
+
+def test_compare_two_worlds(tmp_path, capsys):
+    a = study(tmp_path / "kin", "planar_tools_kinematic", waves=True)
+    b = study(tmp_path / "mj", "planar_tools", waves=False, conditions=("H-P-AMB", "H-GR-AMB"))
+    assert cli.main(["compare", str(a), str(b / "report.json"), "--out", str(tmp_path / "cmp")]) == 0
+    result = json.loads((tmp_path / "cmp" / "compare.json").read_text())
+    assert (result["a"]["world"], result["b"]["world"]) == ("planar_tools_kinematic", "planar_tools")
+    assert list(result["conditions"]) == ["H-P-AMB"]                 # the conditions of both
+    r = result["conditions"]["H-P-AMB"]
+    assert r["waves_valid"] == [3, 0] and r["waves_fisher_p"] == pytest.approx(0.1)
+    assert r["late_pct"]["object"]["a_median"] > 10 and r["late_pct"]["object"]["b_median"] == 0
+    assert r["late_pct"]["object"]["u"] == 9.0                       # 3 against 3, fully separated
+    md = (tmp_path / "cmp" / "compare.md").read_text()
+    assert "| H-P-AMB | 3 / 3 | 100 [44, 100] | 0 [0, 56] | 0.1 | 70 |" in md
+    assert "# `planar_tools_kinematic` against `planar_tools`" in capsys.readouterr().out
+
+
+def test_compare_names_bad_input(tmp_path, capsys):
+    a = study(tmp_path / "a", "planar_tools_kinematic", waves=True, seeds=(0,), conditions=("H-RMB",))
+    b = study(tmp_path / "b", "planar_tools", waves=True, seeds=(0,), conditions=("F-RGB",))
+    assert cli.main(["compare", str(a), str(tmp_path / "none"), "--out", str(tmp_path / "c")]) == 2
+    assert f"no report at {tmp_path / 'none'} (hacob-mj analyze writes report.json)" in capsys.readouterr().err
+    assert cli.main(["compare", str(a), str(b), "--out", str(tmp_path / "c")]) == 2
+    assert "no condition in common (H-RMB against F-RGB)" in capsys.readouterr().err
+    (tmp_path / "bad.json").write_text("{")
+    assert cli.main(["compare", str(a), str(tmp_path / "bad.json"), "--out", str(tmp_path / "c")]) == 2
+    assert "not a JSON report" in capsys.readouterr().err
+    assert not (tmp_path / "c").exists()
