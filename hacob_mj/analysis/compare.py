@@ -17,7 +17,7 @@ import numpy as np
 
 from ..experiment.atomic import write_atomic, write_json_atomic
 from . import published
-from .stats import fisher, mann_whitney, stars
+from .stats import fisher, format_p, mann_whitney, stars
 
 
 def read_report(path: str | os.PathLike) -> dict:
@@ -74,10 +74,6 @@ def compare(a: dict, b: dict) -> dict:
             "conditions": rows}
 
 
-def _p(p: float) -> str:
-    return f"{p:.2g}" if p >= 1e-4 else "<1e-4"
-
-
 def markdown(result: dict) -> str:
     wa, wb = result["a"]["world"], result["b"]["world"]
     lines = [f"# `{wa}` against `{wb}`", "",
@@ -93,19 +89,19 @@ def markdown(result: dict) -> str:
         ab = r["abrupt_changes"]
         ci = [f" [{x[0]:.0f}, {x[1]:.0f}]" if x else "" for x in r["waves_valid_ci"]]
         lines.append(f"| {name} | {r['trials'][0]} / {r['trials'][1]} | {r['waves_valid_pct'][0]:.0f}{ci[0]} "
-                     f"| {r['waves_valid_pct'][1]:.0f}{ci[1]} | {_p(r['waves_fisher_p'])} | {pub.get('waves_valid', '-')} "
-                     f"| {ab['a_median']:g} / {ab['b_median']:g} | {_p(ab['p'])} | {pub.get('abrupt_changes_median', '-')} |")
+                     f"| {r['waves_valid_pct'][1]:.0f}{ci[1]} | {format_p(r['waves_fisher_p'])} | {pub.get('waves_valid', '-')} "
+                     f"| {ab['a_median']:g} / {ab['b_median']:g} | {format_p(ab['p'])} | {pub.get('abrupt_changes_median', '-')} |")
     measures = list(next(iter(result["conditions"].values()))["exploration"])
     lines += ["", "## Exploration: median A / B (p)", "",
               "| condition | " + " | ".join(measures) + " |", "| --- |" + " ---: |" * len(measures)]
     for name, r in result["conditions"].items():
-        cells = [f"{e['a_median']:g} / {e['b_median']:g} ({_p(e['p'])})" if e else "-"
+        cells = [f"{e['a_median']:g} / {e['b_median']:g} ({format_p(e['p'])})" if e else "-"
                  for e in (r["exploration"].get(m) for m in measures)]
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
     lines += ["", "## Behaviours in the last 20 % of iterations: median % A / B (p)", "",
               "| condition | hand | stick | object |", "| --- | ---: | ---: | ---: |"]
     for name, r in result["conditions"].items():
-        cells = [f"{e['a_median']:.1f} / {e['b_median']:.1f} ({_p(e['p'])})" if e else "-"
+        cells = [f"{e['a_median']:.1f} / {e['b_median']:.1f} ({format_p(e['p'])})" if e else "-"
                  for e in (r["late_pct"][k] for k in ("hand", "stick", "object"))]
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"

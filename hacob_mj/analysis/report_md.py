@@ -4,6 +4,7 @@ waves rule and the figures."""
 from __future__ import annotations
 
 from . import published
+from .stats import format_p
 
 TODO = "TODO"        # a published value not transcribed (published.py says which exist)
 MEASURE_NAMES = {"hand": "hand", "stick_1": "stick 1", "stick_2": "stick 2", "object": "object",
@@ -12,10 +13,6 @@ MEASURE_NAMES = {"hand": "hand", "stick_1": "stick 1", "stick_2": "stick 2", "ob
 
 def _fmt(x: float) -> str:
     return f"{x:g}" if float(x).is_integer() else f"{x:.1f}"
-
-
-def _p(p: float) -> str:
-    return f"{p:.2g}" if p >= 1e-4 else "<1e-4"
 
 
 def _findings(report: dict) -> list[str]:
@@ -49,7 +46,7 @@ def _table1(report: dict) -> list[str]:
         fisher = by_c.get(name)
         a = c["abrupt_changes"]
         lines.append(f"| {name} | {c['trials']} | {c['waves_valid']} | {c['waves_valid_pct']:.0f} [{lo:.0f}, {hi:.0f}] "
-                     f"| {bias} | {pub.get('waves_valid', '-')} | {_p(fisher['fisher_p']) if fisher else '-'} "
+                     f"| {bias} | {pub.get('waves_valid', '-')} | {format_p(fisher['fisher_p']) if fisher else '-'} "
                      f"| {_fmt(a['median'])} [{_fmt(a['q1'])}, {_fmt(a['q3'])}] | {pub.get('abrupt_changes_median', '-')} |")
     return lines + [""]
 
@@ -90,7 +87,7 @@ def _fig5_tests(report: dict, pairs) -> list[str]:
     for t in report["tests"]:
         if t["measure"] in FIG5_MEASURES and ((t["a"], t["b"]) in pairs or (t["b"], t["a"]) in pairs):
             pub = stars.get((t["measure"], t["a"], t["b"]), stars.get((t["measure"], t["b"], t["a"]), TODO))
-            lines.append(f"| {t['measure']} | {t['a']} | {t['b']} | {_p(t['p'])} | {t['stars'] or 'ns'} | {pub} |")
+            lines.append(f"| {t['measure']} | {t['a']} | {t['b']} | {format_p(t['p'])} | {t['stars'] or 'ns'} | {pub} |")
     return lines + [""]
 
 

@@ -21,7 +21,7 @@ import numpy as np
 
 from ..agent.conditions import CONDITIONS
 from .published import PAPER_ORDER
-from .stats import binomial_ci, fisher, mann_whitney
+from .stats import binomial_ci, fisher, format_p, mann_whitney
 from .trials import TrialSummary, find_inputs, load_summaries
 
 BASELINE = "baseline"
@@ -92,10 +92,6 @@ def table(trials: list[TrialSummary], baseline_world: str) -> dict:
     return {"baseline_world": baseline_world, "iterations": first.iterations, "variants": variants, "rows": rows}
 
 
-def _p(p: float) -> str:
-    return f"{p:.2g}" if p >= 1e-4 else "<1e-4"
-
-
 def markdown(sens: dict) -> list[str]:
     lines = ["## Sensitivity: how the findings move with choices the paper did not fix", "",
              f"Suites tasks/sensitivity.toml and tasks/sensitivity_unclipped.toml ({sens['iterations']} iterations "
@@ -111,9 +107,9 @@ def markdown(sens: dict) -> list[str]:
         ratio = "-" if not vs or vs["object_ratio"] is None else f"{vs['object_ratio']:.2f}"
         lines.append(
             f"| {r['condition']} | {r['variant']} | {r['trials']} | {r['waves_valid_pct']:.0f} "
-            f"[{r['waves_valid_ci'][0]:.0f}, {r['waves_valid_ci'][1]:.0f}] | {_p(vs['waves_fisher_p']) if vs else '-'} "
-            f"| {r['abrupt_median']:g} | {_p(vs['abrupt_p']) if vs else '-'} | {r['object_median']:g} | {ratio} "
-            f"| {_p(vs['object_p']) if vs else '-'} | {r['late_object_pct']:.1f} |")
+            f"[{r['waves_valid_ci'][0]:.0f}, {r['waves_valid_ci'][1]:.0f}] | {format_p(vs['waves_fisher_p']) if vs else '-'} "
+            f"| {r['abrupt_median']:g} | {format_p(vs['abrupt_p']) if vs else '-'} | {r['object_median']:g} | {ratio} "
+            f"| {format_p(vs['object_p']) if vs else '-'} | {r['late_object_pct']:.1f} |")
     lines += ["", "![sensitivity](sensitivity.png)"]
     return lines
 

@@ -18,6 +18,11 @@ def stars(p: float) -> str:
     return ""
 
 
+def format_p(p: float) -> str:
+    """A p-value for a table: two significant digits, '<1e-4' below the paper's smallest star."""
+    return f"{p:.2g}" if p >= 1e-4 else "<1e-4"
+
+
 def mann_whitney(a, b) -> tuple[float, float]:
     """Two-sided Mann-Whitney U of samples a and b: (U of a, p). Identical constant samples
     give p = 1 (no evidence of a difference) instead of scipy's NaN."""

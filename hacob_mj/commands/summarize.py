@@ -1,5 +1,5 @@
 """``hacob-mj summarize RUN_DIR [--out DIR]``: the compact summary of every trial file under
-RUN_DIR (``trial-<seed>.summary.npz``, a few kB: what a study commits and the report reads),
+RUN_DIR (``trial-<seed>.summary.npz``, tens of kB: what a study commits and the report reads),
 beside the trial files or into DIR with the same layout. Rerunning it does nothing new."""
 from __future__ import annotations
 

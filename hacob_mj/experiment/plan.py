@@ -8,9 +8,9 @@ summary of that trial (``analysis.summary``). A planned trial whose summary is m
 stale (a run killed between the two files, or trials run before summaries existed) is
 'unsummarised': its summary is written from the file, the trial is not run again. A
 complete file of a *different* plan (say, other iterations) is a 'conflict', for the
-caller to refuse or overwrite. Files are
-only ever written whole (temp + rename, see atomic.py), so a killed run leaves complete
-trials or no file, plus temporaries that ``clean_stale_temporaries`` removes.
+caller to refuse or overwrite. Files are only ever written whole (temp + rename, see
+atomic.py), so a killed run leaves complete trials or no file, plus temporaries that
+``clean_stale_temporaries`` removes.
 """
 from __future__ import annotations
 

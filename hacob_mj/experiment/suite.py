@@ -3,7 +3,7 @@ rest in parallel, keep a manifest.
 
 Layout of a run folder ``DIR``: ``DIR/<label>/trial-<seed>.npz`` (the trial log, a pure
 function of its inputs), ``DIR/<label>/trial-<seed>.timing.json`` (wall time, host),
-``DIR/<label>/trial-<seed>.summary.npz`` (what the report needs, a few kB:
+``DIR/<label>/trial-<seed>.summary.npz`` (what the report needs, tens of kB:
 analysis/summary.py) and ``DIR/manifest.json`` (manifest.py).
 
 The pieces, one job each: ``plan`` (the trials, and which are done: resume relies on the

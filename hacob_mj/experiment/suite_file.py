@@ -26,8 +26,8 @@ from __future__ import annotations
 
 import math
 import re
-from collections import Counter
 import tomllib
+from collections import Counter
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Callable
