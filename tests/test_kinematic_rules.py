@@ -256,3 +256,17 @@ def test_unclipped_variant_differs_only_where_commands_leave_the_range():
     rec = K.simulate(dmp.rollout(M[~inside][:5]))
     np.testing.assert_allclose(R[~inside][:5], np.clip(K.outcome(rec["hand"], rec["gripper"], rec["magnets"], rec["ball"]),
                                                        P.SENSORY_LOW, P.SENSORY_HIGH))
+
+
+def test_box_outcome_of_one_ball_is_the_batch_answer_bit_for_bit():
+    # one ball takes a scalar path (the learner's one episode per call): the same bits as
+    # the vectorised rule, on random positions and on box edges, corners and centres
+    rng = np.random.default_rng(0)
+    edges = np.concatenate([P.BOXES[:, :2], P.BOXES[:, 2:], P.BOXES[:, [0, 3]], P.BOX_CENTRES,
+                            P.BOX_CENTRES + 0.3, np.nextafter(P.BOXES[:, :2], -3.0)])
+    balls = np.concatenate([rng.uniform(-2.0, 2.0, (3000, 2)), edges])
+    box, dist = P.box_outcome(balls)
+    assert 0 < (box > 0).sum() < len(balls)
+    one = [P.box_outcome(b[None]) for b in balls]
+    assert np.array([b[0] for b, _ in one]).tobytes() == box.tobytes()
+    assert np.array([d[0] for _, d in one]).tobytes() == dist.tobytes()

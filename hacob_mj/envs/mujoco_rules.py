@@ -181,6 +181,14 @@ class ToolRules:
                 if self.held[i]:
                     self.release(i)
 
+    def idle(self, state: float) -> None:
+        """Control steps ran with nothing held, none closing (no rule could act, so
+        ``before_physics`` was not called): only the gripper state moved, to ``state``."""
+        if self.n_held:
+            raise RuntimeError("idle steps with a stick held: the rules must run at every step")
+        self.gripper_state = float(state)
+        self.closing = False
+
     def after_physics(self) -> None:
         """After stepping (positions up to date): grasp on closing, then the magnets."""
         if self.closing:

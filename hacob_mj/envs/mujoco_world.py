@@ -159,7 +159,12 @@ class MujocoToolWorld(World):
 
     def _episode(self, ctrl_traj: np.ndarray, out: np.ndarray, episode: int, on_step=None) -> None:
         """Run one episode (ctrl_traj: (50, nu) actuator commands) and write its unclipped
-        outcome values (all but ``_finish_batch``'s) into ``out``."""
+        outcome values (all but ``_finish_batch``'s) into ``out``.
+
+        A quiet step (nothing held, not closing, not sampled, no ``on_step``) needs neither
+        the rules nor the positions: its commands go in and the physics runs, and the
+        rules learn the gripper state it left (``ToolRules.idle``) before the next step
+        that needs them. Only Python around ``mj_step`` is saved; the calls are the same."""
         model, data, rules = self.model, self.data, self.rules
         mujoco.mj_resetData(model, data)
         rules.reset()
@@ -167,21 +172,35 @@ class MujocoToolWorld(World):
         nsub = self.substeps
         step, kinematics = mujoco.mj_step, mujoco.mj_kinematics
         before, after = rules.before_physics, rules.after_physics
-        t = 0
-        for k, stop in enumerate(self.sample_steps):
-            while t <= stop:
-                ctrl[:] = ctrl_traj[t]
-                before()
+        samples = self.sample_steps
+        # each step's gripper state by the rules' own test (open: command >= 0)
+        opened = (ctrl_traj[:, rules.gripper_act] >= 0.0).tolist()
+        quiet = [on_step is None and t not in samples and not (t and opened[t - 1] and not opened[t])
+                 for t in range(N_STEPS)]
+        pending = False
+        k = 0
+        for t in range(N_STEPS):
+            ctrl[:] = ctrl_traj[t]
+            if quiet[t] and not rules.n_held:
                 step(model, data, nsub)
-                # positions are needed only by the rules (a closing step, a held stick), at
-                # a sample step and for on_step; elsewhere the hand's move can go unread
-                if rules.closing or rules.n_held or t == stop or on_step is not None:
-                    kinematics(model, data)
-                    after()
-                if on_step is not None:
-                    on_step(t)
-                t += 1
-            self._sample(k, out)
+                pending = True
+                continue
+            if pending:
+                rules.idle(1.0 if opened[t - 1] else -1.0)
+                pending = False
+            before()
+            step(model, data, nsub)
+            # positions are needed only by the rules (a closing step, a held stick), at
+            # a sample step and for on_step; elsewhere the hand's move can go unread
+            sample = t == samples[k]
+            if rules.closing or rules.n_held or sample or on_step is not None:
+                kinematics(model, data)
+                after()
+            if on_step is not None:
+                on_step(t)
+            if sample:
+                self._sample(k, out)
+                k += 1
         self._final(out)
         check_warnings(data, episode)
 

@@ -6,6 +6,8 @@ layout; its geometry comes from the MJCF.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .layout import OutcomeLayout
@@ -58,12 +60,26 @@ def rest_magnet(stick: int) -> tuple[float, float]:
 
 def box_outcome(ball: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Box number (1-10, 0 if none; the first that contains the ball) and clipped distance
-    to the nearest box centre, for ball positions of shape (n, 2)."""
+    to the nearest box centre, for ball positions of shape (n, 2). One position (the
+    learner's one episode per call) takes a scalar path with the same operations in the
+    same order, so the same bits, at a tenth of the cost."""
+    if ball.shape[0] == 1:
+        return _box_outcome_one(float(ball[0, 0]), float(ball[0, 1]))
     inside = ((ball[:, None, 0] >= BOXES[None, :, 0]) & (ball[:, None, 0] <= BOXES[None, :, 2])
               & (ball[:, None, 1] >= BOXES[None, :, 1]) & (ball[:, None, 1] <= BOXES[None, :, 3]))
     box = np.where(inside.any(axis=1), inside.argmax(axis=1) + 1, 0)
     dist = np.linalg.norm(ball[:, None, :] - BOX_CENTRES[None], axis=2).min(axis=1)
     return box.astype(float), np.minimum(DIST_CLIP, dist)
+
+
+_BOX_ROWS = BOXES.tolist()
+_CENTRE_ROWS = BOX_CENTRES.tolist()
+
+
+def _box_outcome_one(x: float, y: float) -> tuple[np.ndarray, np.ndarray]:
+    box = next((i + 1 for i, (x0, y0, x1, y1) in enumerate(_BOX_ROWS) if x0 <= x <= x1 and y0 <= y <= y1), 0)
+    dist = min(math.sqrt((x - cx) * (x - cx) + (y - cy) * (y - cy)) for cx, cy in _CENTRE_ROWS)
+    return np.array([float(box)]), np.array([min(DIST_CLIP, dist)])
 
 
 def _space(name: str, sl: slice) -> Space:
