@@ -28,7 +28,7 @@ class Arm3DToolsTask(ToolTask):
     reach = A.REACH + max(stick[0] for stick in A.STICKS)
 
     def __init__(self, rules: RuleConfig = ARM3D_RULES, name: str = "arm3d_tools"):
-        super().__init__(A.arm3d_spec(name), rules, FreeStickRules, ACTUATOR_COMMANDS, A.SAMPLE_STEPS,
+        super().__init__(A.arm3d_spec(name), rules, FreeStickRules, ACTUATOR_COMMANDS,
                          A.box_outcome)
 
     def hand_orientation(self, axis):

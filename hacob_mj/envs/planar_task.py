@@ -36,7 +36,7 @@ class PlanarToolsTask(ToolTask):
     reach = sum(P.SEGMENTS) + max(stick[0] for stick in P.STICKS)
 
     def __init__(self, rules: RuleConfig = PLANAR_RULES, name: str = "planar_tools"):
-        super().__init__(P.planar_spec(name), rules, ToolRules, ACTUATOR_COMMANDS, P.SAMPLE_STEPS,
+        super().__init__(P.planar_spec(name), rules, ToolRules, ACTUATOR_COMMANDS,
                          P.box_outcome)
 
     def hand_orientation(self, axis):

@@ -35,6 +35,7 @@ from dm_env import specs
 from ..dmp import N_STEPS
 from .mujoco_rules import RuleConfig, ToolRules
 from .mujoco_world import actuator_map, substeps_of
+from .layout import OutcomeLayout
 from .spec import WorldSpec
 
 BoxOutcome = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
@@ -43,10 +44,10 @@ BoxOutcome = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
 class ToolTask(control.Task):
     """Reset to rest, apply one step's commands, run the rules around each physics step.
 
-    ``dims`` is 2 (planar) or 3; the outcome is laid out as DESIGN.md section 3 says for
-    both worlds: each per-step channel (hand position, gripper state, each magnet's
-    position) at the spec's sample steps, channel by channel, then the ball's final
-    position, the box and the distance (``box_outcome`` of the ball)."""
+    ``dims`` is 2 (planar) or 3; the outcome is laid out by the spec's ``OutcomeLayout``
+    (DESIGN.md section 3): each per-step channel (hand position, gripper state, each
+    magnet's position) at the sample steps, then the ball's final position, the box and
+    the distance (``box_outcome`` of the ball)."""
 
     # set by each world's subclass: 2 or 3, and a ball that holds every position observed
     # (``reach`` around ``origin``): the hand is within the arm's length of the shoulder;
@@ -58,12 +59,14 @@ class ToolTask(control.Task):
     flat_observation: bool = False     # set by tool_environment, for observation_spec
 
     def __init__(self, spec: WorldSpec, rules: RuleConfig, rules_class: type[ToolRules],
-                 commands: dict[str, int], sample_steps: tuple[int, ...], box_outcome: BoxOutcome):
+                 commands: dict[str, int], box_outcome: BoxOutcome):
+        if spec.layout is None:
+            raise ValueError(f"world {spec.name!r}: a task needs its spec's outcome layout")
         self.spec = spec
         self._config, self._rules_class = rules, rules_class
         self._commands = dict(commands)
         self.n_commands = int(max(commands.values())) + 1
-        self.sample_steps = tuple(int(t) for t in sample_steps)
+        self.sample_steps = tuple(spec.layout.sample_steps)
         self._box_outcome = box_outcome
         self._rules: ToolRules | None = None
 
@@ -87,8 +90,7 @@ class ToolTask(control.Task):
         self.joint_names = tuple(mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) for j in joints)
         self._qpos = np.array([model.jnt_qposadr[j] for j in joints])
         self._qvel = np.array([model.jnt_dofadr[j] for j in joints])
-        n_channels = self.dims * (1 + len(self._rules.magnet_site)) + 1
-        self._samples = np.zeros((len(self.sample_steps), n_channels))
+        self._samples = [dict.fromkeys(self.spec.layout.sampled, 0.0) for _ in self.sample_steps]
 
     # ------------------------------------------------------------------ dm_control API
     def action_spec(self, physics):
@@ -185,18 +187,28 @@ class ToolTask(control.Task):
         (the direction a held stick points)."""
         raise NotImplementedError
 
-    def _channels(self, data) -> np.ndarray:
-        """This step's per-step outcome channels: hand position, gripper state, magnets."""
-        rules, d = self._rules, self.dims
-        parts = [data.site_xpos[rules.gripper_site][:d], [rules.gripper_state]]
-        parts += [data.site_xpos[s][:d] for s in rules.magnet_site]
-        return np.concatenate(parts)
+    def _channels(self, data) -> dict[str, float]:
+        """This step's values of the layout's sampled channels, by name (``hand_x``,
+        ``gripper``, ``stick1_y``, ...: the hand, the gripper state, each magnet)."""
+        rules = self._rules
+        points = {"hand": data.site_xpos[rules.gripper_site]}
+        points.update((f"stick{i + 1}", data.site_xpos[s]) for i, s in enumerate(rules.magnet_site))
+        out = {}
+        for name in self.spec.layout.sampled:
+            point, axis = OutcomeLayout.split(name)
+            out[name] = float(rules.gripper_state) if axis is None else float(points[point][axis])
+        return out
 
-    def _outcome(self, now: np.ndarray, ball, box, dist) -> np.ndarray:
-        samples = self._samples.copy()
-        samples[[t >= self._t for t in self.sample_steps]] = now
-        raw = np.concatenate([samples.T.ravel(), ball, box, dist])
-        return np.clip(raw, self.spec.sensory_low, self.spec.sensory_high)
+    def _outcome(self, now: dict[str, float], ball, box, dist) -> np.ndarray:
+        """The outcome if the episode stopped now: samples not reached yet take ``now``."""
+        layout = self.spec.layout
+        samples = [now if t >= self._t else s for t, s in zip(self.sample_steps, self._samples)]
+        values = {name: np.array([[s[name] for s in samples]]) for name in layout.sampled}
+        finals = {"box": box, "dist": dist}
+        for name in layout.final:
+            point, axis = OutcomeLayout.split(name)
+            values[name] = finals[name] if axis is None else ball[None, axis]
+        return np.clip(layout.assemble(values)[0], self.spec.sensory_low, self.spec.sensory_high)
 
 
 def tool_environment(task: ToolTask, xml_path: str | Path, flat_observation: bool = False) -> control.Environment:
