@@ -226,7 +226,7 @@ def test_a_rule_from_outside_runs_in_a_two_worker_suite(tmp_path, monkeypatch, c
     assert strategies.get("model_babbling", "outside_rules:least_babbled").summary == \
         "The module that has babbled least, ties to the first: a round robin."
     # a path that does not resolve is refused before anything runs, naming the key
-    for rule, problem in (("outside_rules:nope", "module 'outside_rules' has no 'nope'"),
+    for rule, problem in (("outside_rules:nope", "'outside_rules' has no 'nope'"),
                           ("not_a_module_here:rule", "cannot import 'not_a_module_here'")):
         suite.write_text(SUITE.format(rule=rule))
         capsys.readouterr()

@@ -11,11 +11,12 @@ start with only the built-in rules; an import path lets them find a rule of the 
 """
 from __future__ import annotations
 
-import importlib
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Callable, Protocol
 
 import numpy as np
+
+from ...imports import resolve
 
 if TYPE_CHECKING:                         # the interfaces name them; nothing is imported
     from ..architecture import Learner
@@ -114,19 +115,14 @@ def get(kind: str, name: str) -> Strategy:
 
 
 def _import(kind: str, path: str) -> None:
-    module, _, attr = path.partition(":")
-    if not module or not attr or ":" in attr:
-        raise ValueError(f"{kind} {path!r}: an import path is 'package.module:factory'")
+    """Import the factory ``path`` names (``hacob_mj.imports``, as worlds and conditions
+    named by path are) and register it under that path. ValueError, as for any bad field."""
     try:
-        imported = importlib.import_module(module)
-    except Exception as err:               # the user's module: missing, or failing on import
-        raise ValueError(f"{kind} {path!r}: cannot import {module!r} "
-                         f"({type(err).__name__}: {err})") from err
-    factory = getattr(imported, attr, None)
-    if factory is None:
-        raise ValueError(f"{kind} {path!r}: module {module!r} has no {attr!r}")
+        factory = resolve(path, kind)
+    except KeyError as err:
+        raise ValueError(err.args[0]) from err
     doc = (getattr(factory, "__doc__", None) or "").strip().splitlines()
-    register(kind, path, factory, doc[0] if doc else attr)
+    register(kind, path, factory, doc[0] if doc else path.partition(":")[2])
 
 
 def build(kind: str, name: str, *args):
