@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -27,6 +26,7 @@ import numpy as np
 from .. import envs
 from ..experiment import log as trial_log
 from ..experiment.atomic import write_atomic, write_json_atomic
+from ..reference.authors import load_reference
 from .behaviour import BIN, CATEGORIES, behaviour, behaviour_curves
 from .trials import find_trial_files
 
@@ -37,13 +37,6 @@ INTEREST_EVERY = 100       # the authors' interest curves have a point every 100
 # 1.5 where the authors' exceed 4 %; each module's mean interest within 25 %
 STICK_POINTS, OBJECT_POINTS, OBJECT_FACTOR, OBJECT_FACTOR_ABOVE = 3.0, 2.0, 1.5, 4.0
 INTEREST_RELATIVE = 0.25
-
-
-def load_reference() -> dict[str, np.ndarray]:
-    """The packaged copy of the authors' data, as a dict of arrays (no pickle)."""
-    with resources.files("hacob_mj").joinpath("reference/authors.npz").open("rb") as f:
-        with np.load(f, allow_pickle=False) as d:
-            return {k: d[k] for k in d.files}
 
 
 def reference_conditions(ref: dict, what: str) -> set[str]:

@@ -23,9 +23,9 @@ import numpy as np  # noqa: E402
 from matplotlib.colors import LogNorm  # noqa: E402
 from matplotlib.ticker import FuncFormatter  # noqa: E402
 
+from ..reference.authors import load_reference  # noqa: E402
 from . import published  # noqa: E402
 from .behaviour import CATEGORIES  # noqa: E402
-from .fidelity import load_reference  # noqa: E402
 
 COLOURS = {"hand": "#2ca02c", "stick": "#1f77b4", "object": "#d62728"}
 TOOL_COLOURS = ("#1f4fd6", "#d62728")    # blue: stick 1 (first option), red: stick 2

@@ -10,17 +10,15 @@ from pathlib import Path
 import numpy as np
 
 from ..experiment.atomic import write_atomic, write_json_atomic
+from ..reference.authors import load_reference
 from . import figures, findings, published
 from .behaviour import CATEGORIES
 from .calibration import expected_bias, load_bias
-from .fidelity import load_reference
+from .published import PAPER_ITERATIONS, PAPER_ORDER, PUBLISHED_TRIALS, TABLE1
 from .report_md import render_markdown
 from .stats import binomial_ci, pairwise
 from .trials import PATTERN, TrialSummary, check_comparable, find_inputs, load_summaries
 
-# kept here for the code that imported them from the report
-PAPER_ORDER, PUBLISHED = published.PAPER_ORDER, published.TABLE1
-PUBLISHED_TRIALS, PAPER_ITERATIONS = published.PUBLISHED_TRIALS, published.PAPER_ITERATIONS
 WAVES_RULE = (
     "Each curve is read as its median over consecutive 2000-iteration windows, then as the running "
     "median of three windows, so that a spike shorter than two windows does not count. A curve has "
@@ -94,7 +92,7 @@ def _condition_entry(trials: list[TrialSummary], run_dir: Path, bias: dict) -> d
 
 
 def _published(reference: dict) -> dict:
-    return {"trials_per_condition": PUBLISHED_TRIALS, "iterations": PAPER_ITERATIONS, "table1": PUBLISHED,
+    return {"trials_per_condition": PUBLISHED_TRIALS, "iterations": PAPER_ITERATIONS, "table1": TABLE1,
             "gr_abrupt_p": published.GR_ABRUPT_P, "fig5_medians": published.FIG5_MEDIANS,
             "fig5_sources": published.FIG5_SOURCES,
             "fig5_stars": [{"measure": m, "a": a, "b": b, "stars": s} for (m, a, b), s in published.FIG5_STARS.items()],
