@@ -16,9 +16,9 @@ import dataclasses
 from dataclasses import dataclass
 
 from . import strategies
+from .sensorimotor import TIE_RULES as NN_TIE_RULES
 
 ARCHITECTURES = ("flat", "hierarchical")
-NN_TIE_RULES = ("buffered", "random", "first")
 TIE_RULES = ("first", "random")
 TOOL_QUERIES = ("tiled", "direct")
 MOTOR_STORAGE = ("sent", "clipped")

@@ -23,12 +23,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import envs
-from ..experiment import log as trial_log
 from ..experiment.atomic import write_atomic, write_json_atomic
 from ..reference.authors import load_reference
-from .behaviour import BIN, CATEGORIES, behaviour, behaviour_curves
-from .trials import find_trial_files
+from .behaviour import BIN, CATEGORIES
+from .trials import find_inputs, load_summaries
 
 BEHAVIOUR_WINDOWS = ((1000, 3000), (3000, 5000), (5000, 10000), (30000, 50000), (80000, 100000))
 INTEREST_WINDOWS = ((5000, 10000), (15000, 20000), (40000, 50000), (80000, 100000))
@@ -60,28 +58,28 @@ class LabelTrials:
 
 
 def collect(run_dir: str | os.PathLike) -> dict[str, LabelTrials]:
-    """Every trial under ``run_dir``, grouped by label; trials of one label must share a
-    world and a length (an error names the odd one)."""
-    files = find_trial_files(run_dir)
+    """Every trial under ``run_dir`` (trial files or their summaries, read as the report
+    reads them: ``trials.load_summaries``), grouped by label; trials of one label must
+    share a world and a length (an error names the odd one)."""
+    files = find_inputs(run_dir)
     if not files:
-        raise ValueError(f"no trial-*.npz files under {run_dir}")
+        raise ValueError(f"no trial-*.npz files or summaries under {run_dir}")
     out: dict[str, LabelTrials] = {}
-    for path in files:
-        log = trial_log.load(path)
-        meta = log.meta
-        label = str(meta.get("label", meta["condition"]))
-        spec = envs.spec(meta["env"])
-        if log.n < BIN:
-            raise ValueError(f"{path}: {log.n} episodes, fewer than one behaviour bin of {BIN}")
-        group = out.setdefault(label, LabelTrials(label, str(meta["condition"]), spec.name, log.n,
-                                                  modules=[int(x) for x in meta.get("modules", [])]))
-        if (group.env, group.n) != (spec.name, log.n):
-            raise ValueError(f"{path}: {spec.name}, {log.n} episodes; the other {label!r} trials are "
+    for s in load_summaries(files)[0]:
+        meta = s.meta["trial"]
+        if s.bootstrap % INTEREST_EVERY:
+            raise ValueError(f"{s.path}: a bootstrap of {s.bootstrap} episodes is not a multiple of "
+                             f"{INTEREST_EVERY}; the authors' interest points cannot be aligned")
+        group = out.setdefault(s.condition, LabelTrials(s.condition, s.base_condition, s.env, s.n,
+                                                        modules=[int(x) for x in meta.get("modules", [])]))
+        if (group.env, group.n) != (s.env, s.n):
+            raise ValueError(f"{s.path}: {s.env}, {s.n} episodes; the other {s.condition!r} trials are "
                              f"{group.env}, {group.n} episodes")
-        group.seeds.append(int(meta.get("seed", -1)))
-        group.pct.append(behaviour_curves(behaviour(log.s, spec.behaviour))[1])
-        start = int(meta.get("bootstrap", 0)) + INTEREST_EVERY - 1
-        group.interests.append(np.asarray(log.interests[start::INTEREST_EVERY], dtype=float).T)
+        group.seeds.append(s.seed)
+        group.pct.append(s.pct)
+        # the summary's interest b is after episode 100 b + 100: point k of the authors'
+        # (after learning iteration 100 (k + 1)) is b = bootstrap / 100 + k
+        group.interests.append(np.asarray(s.summary["interests"], dtype=float).T[:, s.bootstrap // INTEREST_EVERY:])
     return out
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 def add_parser(sub) -> None:
     p = sub.add_parser("fidelity", help="compare the trials under a run directory with the authors' own data")
-    p.add_argument("run_dir", metavar="RUN_DIR", help="directory searched recursively for trial-*.npz")
+    p.add_argument("run_dir", metavar="RUN_DIR", help="directory searched recursively for trial-*.npz or their summaries")
     p.add_argument("--out", metavar="DIR", help="where to write fidelity.md/.json and figures (default: RUN_DIR)")
     p.set_defaults(func=main)
 
