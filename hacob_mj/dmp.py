@@ -101,12 +101,17 @@ def rollout(m: np.ndarray, n_dmps: int = N_DMPS) -> np.ndarray:
     """
     single = np.ndim(m) == 1
     params = np.clip(check_motor(m, n_dmps * (N_BFS + 1)), -1.0, 1.0)
+    out = _rollout(params, n_dmps)
+    return out[0] if single else out
+
+
+def _rollout(params: np.ndarray, n_dmps: int) -> np.ndarray:
+    """``rollout`` of parameters already validated and in [-1, 1], shape (n, 3 n_dmps)."""
     n = params.shape[0]
     w = WEIGHT_SCALE * params[:, : n_dmps * N_BFS].reshape(n, n_dmps, N_BFS)
     goal = params[:, n_dmps * N_BFS :]
     inputs = np.concatenate([goal[:, :, None], goal[:, :, None] * w], axis=2)  # (n, d, 1+B)
-    out = np.einsum("tk,ndk->ntd", RESPONSE, inputs)
-    return out[0] if single else out
+    return np.einsum("tk,ndk->ntd", RESPONSE, inputs)
 
 
 def commands(m: np.ndarray, n_dmps: int = N_DMPS, clip: bool = True) -> np.ndarray:
@@ -114,4 +119,11 @@ def commands(m: np.ndarray, n_dmps: int = N_DMPS, clip: bool = True) -> np.ndarr
     [-1, 1] as DESIGN.md section 3 says (``clip=False`` keeps the raw rollout: the
     'unclipped' worlds, see docs/authors-data.md for why they exist)."""
     traj = rollout(m, n_dmps)
+    return np.clip(traj, -1.0, 1.0) if clip else traj
+
+
+def checked_commands(params: np.ndarray, n_dmps: int = N_DMPS, clip: bool = True) -> np.ndarray:
+    """``commands`` for a world that has already validated its motor parameters and
+    clipped them to [-1, 1] (shape (n, 3 n_dmps)): the same numbers without checking twice."""
+    traj = _rollout(params, n_dmps)
     return np.clip(traj, -1.0, 1.0) if clip else traj

@@ -270,3 +270,19 @@ def test_box_outcome_of_one_ball_is_the_batch_answer_bit_for_bit():
     one = [P.box_outcome(b[None]) for b in balls]
     assert np.array([b[0] for b, _ in one]).tobytes() == box.tobytes()
     assert np.array([d[0] for _, d in one]).tobytes() == dist.tobytes()
+
+
+def test_arm_and_grasp_arithmetic_are_the_plain_numpy_definitions_bit_for_bit():
+    # the world computes the hand as explicit sums and the grasp distance as sqrt(dx^2 +
+    # dy^2) (cheaper on one episode); these are the definitions it must equal exactly:
+    # numpy's sum over the three segments and its norm, on joint commands spread
+    # everywhere (a different order of the additions changes the last bit of ~1 in 10)
+    q = np.random.default_rng(5).uniform(-1.0, 1.0, (200_000, 3))
+    hand, angle = K.arm_kinematics(q)
+    rad = np.pi * (0.5 + np.cumsum(q, axis=-1))
+    lengths = np.asarray(P.SEGMENTS)
+    plain = np.stack([(lengths * np.cos(rad)).sum(-1), (lengths * np.sin(rad)).sum(-1)], -1)
+    assert hand.tobytes() == plain.tobytes()
+    assert angle.tobytes() == K.wrap(0.5 + np.cumsum(q, axis=-1)[:, -1]).tobytes()
+    d = hand[:, None, :] - K.REST_HANDLE
+    assert np.array_equal(np.sqrt(d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1]), np.linalg.norm(d, axis=2))

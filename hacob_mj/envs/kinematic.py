@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 
-from ..dmp import N_STEPS, commands
+from ..dmp import N_STEPS, checked_commands
 from . import planar_spec as P
 from .base import World
 
@@ -19,12 +19,25 @@ def wrap(angle: np.ndarray) -> np.ndarray:
     return (angle + 1.0) % 2.0 - 1.0
 
 
+# the rest of the sticks and the ball (DESIGN.md section 3), as arrays once
+_LENGTHS = tuple(float(s) for s in P.SEGMENTS)
+REST_HANDLE = np.array([[s[1], s[2]] for s in P.STICKS])
+REST_MAGNET = np.array([P.rest_magnet(i) for i in range(len(P.STICKS))])
+BALL_REST = np.asarray(P.BALL_REST, dtype=float)
+
+
 def arm_kinematics(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Hand position (..., 2) and hand angle (...,) for joint commands q (..., 3)."""
+    """Hand position (..., 2) and hand angle (...,) for joint commands q (..., 3).
+
+    The hand is the sum of the segments in joint order: ``(l0 c0 + l1 c1) + l2 c2``, as
+    numpy's sum over the last axis of three adds them."""
     angles = 0.5 + np.cumsum(q, axis=-1)
     rad = np.pi * angles
-    lengths = np.asarray(P.SEGMENTS)
-    hand = np.stack([(lengths * np.cos(rad)).sum(-1), (lengths * np.sin(rad)).sum(-1)], -1)
+    l0, l1, l2 = _LENGTHS
+    hand = np.empty(q.shape[:-1] + (2,))
+    for axis, f in enumerate((np.cos, np.sin)):
+        v = f(rad)
+        hand[..., axis] = l0 * v[..., 0] + l1 * v[..., 1] + l2 * v[..., 2]
     return hand, wrap(angles[..., -1])
 
 
@@ -46,17 +59,25 @@ def simulate(traj: np.ndarray) -> dict[str, np.ndarray]:
     n = traj.shape[0]
     hand, hand_angle = arm_kinematics(traj[:, :, :3])
     grip = gripper_state(traj[:, :, 3])
-    prev_grip = np.concatenate([np.zeros((n, 1)), grip[:, :-1]], axis=1)
+    prev_grip = np.empty_like(grip)
+    prev_grip[:, 0] = 0.0
+    prev_grip[:, 1:] = grip[:, :-1]
     closing = (prev_grip == 1.0) & (grip == -1.0)
     changed = grip != prev_grip
 
-    rest_handle = np.array([[s[1], s[2]] for s in P.STICKS])
-    rest_magnet = np.array([P.rest_magnet(i) for i in range(len(P.STICKS))])
-    magnets = np.broadcast_to(rest_magnet, (n, N_STEPS, 2, 2)).copy()
-    ball = np.tile(np.asarray(P.BALL_REST, dtype=float), (n, 1))
+    magnets = np.empty((n, N_STEPS, 2, 2))
+    magnets[...] = REST_MAGNET
+    ball = np.empty((n, 2))
+    ball[...] = BALL_REST
 
-    near_rest = np.linalg.norm(hand[:, :, None, :] - rest_handle, axis=3) <= P.GRASP_RADIUS
-    can_grasp = (closing[:, :, None] & near_rest).any(axis=2)          # (n, 50)
+    # a grasp at a closing step within reach of a handle at rest (the distance as the
+    # rules compute it: sqrt(dx^2 + dy^2))
+    can_grasp = np.zeros(closing.shape, dtype=bool)
+    rows, steps = np.nonzero(closing)
+    if rows.size:
+        d = hand[rows, steps][:, None, :] - REST_HANDLE
+        near = np.sqrt(d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1]) <= P.GRASP_RADIUS
+        can_grasp[rows, steps] = near.any(axis=1)
     active = np.flatnonzero(can_grasp.any(axis=1))
     if active.size:
         t0 = int(can_grasp[active].any(axis=0).argmax())
@@ -167,7 +188,7 @@ class KinematicPlanarWorld(World):
         self.clip_commands = bool(clip_commands)
 
     def _execute_batch(self, M: np.ndarray) -> np.ndarray:
-        rec = simulate(commands(M, clip=self.clip_commands))
+        rec = simulate(checked_commands(M, clip=self.clip_commands))
         return outcome(rec["hand"], rec["gripper"], rec["magnets"], rec["ball"])
 
     def simulate_trajectory(self, traj: np.ndarray) -> dict[str, np.ndarray]:

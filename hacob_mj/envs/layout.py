@@ -90,11 +90,19 @@ class OutcomeLayout:
         (n, n_samples), and each final value, shape (n,)."""
         n = len(values[self.final[0] if self.final else self.sampled[0]])
         out = np.empty((n, self.dim))
-        for name in self.sampled:
-            out[:, self.span(name)] = values[name]
-        for name in self.final:
-            out[:, self.index(name)] = values[name]
+        for name, place in self._places():
+            out[:, place] = values[name]
         return out
+
+    def _places(self) -> list[tuple[str, slice | int]]:
+        """(channel, its slice or index) in layout order, worked out once per layout
+        (``assemble`` runs once per episode)."""
+        places = self.__dict__.get("_places_cache")
+        if places is None:
+            places = [(name, self.span(name)) for name in self.sampled] + \
+                     [(name, self.index(name)) for name in self.final]
+            object.__setattr__(self, "_places_cache", places)   # frozen: a cache, not a field
+        return places
 
     @staticmethod
     def split(name: str) -> tuple[str, int | None]:
