@@ -67,3 +67,10 @@ def test_a_spec_whose_layout_disagrees_with_its_bounds_is_refused():
     spec = envs.spec("planar_tools")
     with pytest.raises(ValueError, match="8 values, its sensory bounds 25"):
         dataclasses.replace(spec, layout=SMALL)
+
+
+def test_discrete_channels_are_sampled_channels_and_give_every_sample():
+    from hacob_mj.envs import planar_spec as P
+    assert sorted(P.LAYOUT.discrete_indices()) == [P.LAYOUT.index("gripper", k) for k in range(3)] == [6, 7, 8]
+    with pytest.raises(ValueError, match="discrete channels \\['box'\\]"):
+        OutcomeLayout(sample_steps=(1, 2), sampled=("hand_x",), final=("box",), discrete=("box",))

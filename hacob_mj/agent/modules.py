@@ -40,6 +40,16 @@ class LearningModule:
         return x, s[self.out_slice]
 
 
+def discrete_outputs(spec: WorldSpec, out_slice) -> tuple[int, ...]:
+    """Positions in a module's output of the layout's discrete channels (the gripper):
+    the sensorimotor model's index groups by them (a speed-up; the answers are the same)."""
+    if spec.layout is None:
+        return ()
+    where = np.arange(spec.sensory_dim)[out_slice]
+    discrete = spec.layout.discrete_indices()
+    return tuple(j for j, i in enumerate(where.tolist()) if i in discrete)
+
+
 def build_module(spec: WorldSpec, mod: Module, out_slice, out_low, out_high,
                  condition: Condition) -> LearningModule:
     in_low, in_high = spec.space_bounds(mod.input)
@@ -48,7 +58,8 @@ def build_module(spec: WorldSpec, mod: Module, out_slice, out_low, out_high,
     sigma = condition.noise_ratio * (np.asarray(in_high) - np.asarray(in_low)) if in_slice is None else None
     out_dim = len(np.asarray(out_low))
     sm = SensorimotorModel(in_low, in_high, out_dim, sigma, condition.nn_tie_rule,
-                           buffer=condition.nn_buffer, clip=condition.motor_storage == "clipped")
+                           buffer=condition.nn_buffer, clip=condition.motor_storage == "clipped",
+                           discrete=discrete_outputs(spec, out_slice))
     interest = strategies.build("interest_measure", condition.interest_measure, out_low, out_high,
                                 condition)
     return LearningModule(mod, in_slice, out_slice, sm, interest)

@@ -91,6 +91,7 @@ LAYOUT = OutcomeLayout(
     sampled=("hand_x", "hand_y", "hand_z", "gripper", "stick1_x", "stick1_y", "stick1_z",
              "stick2_x", "stick2_y", "stick2_z"),
     final=("ball_x", "ball_y", "ball_z", "box", "dist"),
+    discrete=("gripper",),
 )
 HAND = LAYOUT.span("hand_x", "gripper")
 STICK1 = LAYOUT.span("stick1_x", "stick1_z")

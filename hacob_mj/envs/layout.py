@@ -21,11 +21,16 @@ class OutcomeLayout:
     A channel that is a coordinate of a point is named ``<point>_<x|y|z>`` (``hand_x``,
     ``stick1_y``: stick 1's magnet, ``ball_z``); other names are scalars (``gripper``,
     ``box``, ``dist``). ``split`` reads a name so.
+
+    ``discrete`` names the sampled channels that take only a few exact values (the
+    gripper's +1 and -1): the learner groups stored outcomes by them to search faster
+    (``hacob_mj.agent.grouped_index``). It changes no answer, only the speed.
     """
 
     sample_steps: tuple[int, ...]
     sampled: tuple[str, ...]
     final: tuple[str, ...]
+    discrete: tuple[str, ...] = ()
 
     def __post_init__(self):
         names = self.sampled + self.final
@@ -34,6 +39,13 @@ class OutcomeLayout:
         steps = list(self.sample_steps)
         if not steps or steps != sorted(set(steps)) or steps[0] < 0:
             raise ValueError(f"outcome layout: sample steps must increase from >= 0; got {self.sample_steps}")
+        unknown = [name for name in self.discrete if name not in self.sampled]
+        if unknown:
+            raise ValueError(f"outcome layout: discrete channels {unknown} are not sampled channels")
+
+    def discrete_indices(self) -> frozenset[int]:
+        """Indices of every sample of the ``discrete`` channels."""
+        return frozenset(self.index(name, k) for name in self.discrete for k in range(self.n_samples))
 
     @property
     def n_samples(self) -> int:

@@ -43,6 +43,7 @@ LAYOUT = OutcomeLayout(
     sample_steps=(15, 32, 49),
     sampled=("hand_x", "hand_y", "gripper", "stick1_x", "stick1_y", "stick2_x", "stick2_y"),
     final=("ball_x", "ball_y", "box", "dist"),
+    discrete=("gripper",),
 )
 SAMPLE_STEPS = LAYOUT.sample_steps
 # the clipping bounds, also the goal-sampling bounds

@@ -1,0 +1,97 @@
+"""The grouped index gives exactly the brute-force nearest answers, ties included, and
+scans fewer points when the query's discrete values are near one pattern."""
+import numpy as np
+import pytest
+
+from hacob_mj.agent.grouped_index import GroupedIndex
+from hacob_mj.agent.sensorimotor import SensorimotorModel
+from test_nn_index import brute_nearest, grid_data
+
+
+def gripper_like(rng, n, dim, discrete):
+    """Continuous coordinates, some on an integer grid (exact duplicates and equidistant
+    queries), and the discrete ones +-1 (or, for a few points, other values)."""
+    data = np.where(rng.random(n)[:, None] < 0.5, rng.normal(size=(n, dim)), grid_data(rng, n, dim))
+    data[:, discrete] = rng.choice([-1.0, 1.0], size=(n, len(discrete)))
+    odd = rng.random(n) < 0.05
+    data[odd, discrete[0]] = rng.integers(-3, 4, odd.sum()) * 0.5
+    return data
+
+
+@pytest.mark.parametrize("dim,discrete", [(9, [6, 7, 8]), (15, [6, 7, 8]), (4, [0]), (3, [0, 1, 2])])
+def test_nearest_matches_brute_force_while_growing(dim, discrete):
+    rng = np.random.default_rng(dim + len(discrete))
+    data = gripper_like(rng, 2000, dim, discrete)
+    index = GroupedIndex(dim, discrete, capacity=4)
+    ties = 0
+    for i, p in enumerate(data):
+        index.add(p)
+        if i % 41 == 0 or i > 1900:
+            exact_pattern = data[rng.integers(i + 1)] + 0.01 * rng.normal(size=dim)
+            exact_pattern[discrete] = data[rng.integers(i + 1)][discrete]
+            for q in (rng.uniform(-1, 1, dim), rng.integers(0, 4, dim) + 0.5, data[rng.integers(i + 1)],
+                      exact_pattern, rng.uniform(-50, 50, dim)):
+                ids, d = index.nearest(q)
+                want, dmin = brute_nearest(data[: i + 1], q)
+                assert np.array_equal(ids, want) and d == dmin
+                ties += len(want) > 1
+    assert ties > 20                                   # the exact-tie path was exercised
+    assert np.array_equal(index.points, data)
+
+
+def test_ties_across_groups_are_all_returned():
+    # two points that differ only in the discrete coordinate, a query halfway: both tie
+    index = GroupedIndex(3, [2])
+    for p in ([0.0, 0.0, 1.0], [0.0, 0.0, -1.0], [5.0, 5.0, 1.0], [0.0, 0.0, 1.0]):
+        index.add(p)
+    ids, d = index.nearest([0.0, 0.0, 0.0])
+    assert ids.tolist() == [0, 1, 3] and d == 1.0
+
+
+def test_far_groups_are_skipped():
+    rng = np.random.default_rng(0)
+    index = GroupedIndex(4, [3])
+    for g in (-1.0, 1.0):
+        for p in rng.uniform(-1, 1, (500, 3)):
+            index.add([*p, g])
+    scanned = []
+    original = np.einsum
+
+    def counting(spec, a, b):
+        scanned.append(b.shape[1])
+        return original(spec, a, b)
+    np.einsum = counting
+    try:
+        index.nearest([0.0, 0.0, 0.0, 1.0])
+    finally:
+        np.einsum = original
+    assert scanned == [500]                            # the -1 group (c = 4) was not scanned
+
+
+def test_bad_discrete_coordinates_are_refused():
+    for bad in ([], [3], [-1]):
+        with pytest.raises(ValueError, match="discrete coordinates"):
+            GroupedIndex(3, bad)
+
+
+def test_sensorimotor_answers_do_not_depend_on_the_grouping():
+    # the same pairs, the same queries and generator: the same inputs back, every tie rule
+    rng = np.random.default_rng(3)
+    Y = gripper_like(rng, 1500, 9, [6, 7, 8])
+    Y[rng.random(1500) < 0.3] = Y[0]                  # many rows of one output
+    X = rng.uniform(-1, 1, (1500, 12))
+    Q = np.vstack([rng.uniform(-1, 1, (60, 9)), Y[rng.integers(0, 1500, 20)]])
+    for rule in ("buffered", "random", "first"):
+        models = [SensorimotorModel(-np.ones(12), np.ones(12), 9, 0.05 * np.ones(12), rule, discrete=d)
+                  for d in ((), (6, 7, 8))]
+        answers = []
+        for model in models:
+            g = np.random.default_rng(5)
+            out = []
+            for i, (x, y) in enumerate(zip(X, Y)):
+                model.add(x, y)
+                if i % 50 == 0:
+                    out += [model.inverse(q, g) for q in Q[:10]]
+            out += [model.inverse(q, g) for q in Q]
+            answers.append(np.array(out))
+        assert answers[0].tobytes() == answers[1].tobytes(), rule
