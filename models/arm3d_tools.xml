@@ -33,7 +33,7 @@
   <compiler angle="radian" autolimits="true"/>
 
   <option timestep="0.013333333333333334" gravity="0 0 0" integrator="Euler">
-    <flag contact="disable" frictionloss="disable" gravity="disable" spring="disable" island="disable" warmstart="disable"/>
+    <flag contact="disable" frictionloss="disable" gravity="disable" spring="disable" island="disable" warmstart="disable" sleep="enable"/>
   </option>
 
   <custom>
@@ -143,7 +143,7 @@
     </body>
 
     <!-- stick 1 (long): length 0.6, handle at (-0.8, 0), pointing at 0.75 pi -->
-    <body name="stick1" pos="-0.8 0 0.015" euler="0 0 2.356194490192345">
+    <body name="stick1" sleep="init" pos="-0.8 0 0.015" euler="0 0 2.356194490192345">
       <freejoint name="stick1"/>
       <inertial pos="0 0 0" mass="0.0001" diaginertia="1e-5 1e-5 1e-5"/>
       <geom name="stick1" type="capsule" fromto="0 0 0 0.6 0 0" size="0.015" material="stick1"/>
@@ -154,7 +154,7 @@
     </body>
 
     <!-- stick 2 (short): length 0.3, handle at (0.8, 0), pointing at 0.25 pi -->
-    <body name="stick2" pos="0.8 0 0.015" euler="0 0 0.7853981633974483">
+    <body name="stick2" sleep="init" pos="0.8 0 0.015" euler="0 0 0.7853981633974483">
       <freejoint name="stick2"/>
       <inertial pos="0 0 0" mass="0.0001" diaginertia="1e-5 1e-5 1e-5"/>
       <geom name="stick2" type="capsule" fromto="0 0 0 0.3 0 0" size="0.015" material="stick2"/>
@@ -165,7 +165,7 @@
     </body>
 
     <!-- the ball (yellow), hanging 1.2 above the shoulder -->
-    <body name="ball" pos="0 0 1.4">
+    <body name="ball" sleep="init" pos="0 0 1.4">
       <freejoint name="ball"/>
       <inertial pos="0 0 0" mass="0.0001" diaginertia="1e-5 1e-5 1e-5"/>
       <geom name="ball" type="sphere" size="0.05" material="ball"/>

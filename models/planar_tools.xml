@@ -34,12 +34,17 @@
   must follow, or loading fails naming the numbers needed. No warm start (the solve is one Newton step) and no
   island discovery (one island): both measured slightly faster.
   No gravity, no contacts (contype = conaffinity = 0 and the contact flag off).
+  Sleeping (flag sleep, and sleep="init" on the sticks and the ball): the sticks and the
+  ball start asleep, a grasp wakes them, and they sleep again after 10 steps at rest, so
+  their 9 dofs are skipped while nothing holds them. A free stick has exactly zero
+  velocity (the rules zero it on release) and no force acts on it, so this changes no bit
+  of any outcome (tests/test_fidelity.py), only the cost of a step.
 -->
 <mujoco model="planar_tools">
   <compiler angle="radian" autolimits="true"/>
 
   <option timestep="0.013333333333333334" gravity="0 0 0" integrator="Euler">
-    <flag contact="disable" frictionloss="disable" gravity="disable" spring="disable" island="disable" warmstart="disable"/>
+    <flag contact="disable" frictionloss="disable" gravity="disable" spring="disable" island="disable" warmstart="disable" sleep="enable"/>
   </option>
 
   <custom>
@@ -145,7 +150,7 @@
     </body>
 
     <!-- stick 1 (long): length 0.6, handle at (-0.75, 0.25), angle 0.75 pi -->
-    <body name="stick1" pos="-0.75 0.25 0">
+    <body name="stick1" sleep="init" pos="-0.75 0.25 0">
       <joint name="stick1_x" class="planar_x"/>
       <joint name="stick1_y" class="planar_y"/>
       <joint name="stick1_rot" class="planar_rot" ref="2.356194490192345"/>
@@ -159,7 +164,7 @@
     </body>
 
     <!-- stick 2 (short): length 0.3, handle at (0.75, 0.25), angle 0.25 pi -->
-    <body name="stick2" pos="0.75 0.25 0">
+    <body name="stick2" sleep="init" pos="0.75 0.25 0">
       <joint name="stick2_x" class="planar_x"/>
       <joint name="stick2_y" class="planar_y"/>
       <joint name="stick2_rot" class="planar_rot" ref="0.7853981633974483"/>
@@ -173,7 +178,7 @@
     </body>
 
     <!-- the ball (yellow), at (0, 1.2) -->
-    <body name="ball" pos="0 1.2 0">
+    <body name="ball" sleep="init" pos="0 1.2 0">
       <joint name="ball_x" class="planar_x"/>
       <joint name="ball_y" class="planar_y"/>
       <joint name="ball_rot" class="planar_rot"/>

@@ -103,3 +103,22 @@ def moved_sticks(S):
     """(n, 2): whether each stick's magnet ended away from its rest position."""
     rule = envs.spec("planar_tools").behaviour
     return np.stack([np.abs(S[:, i] - rest) > rule.tolerance for i, rest in rule.stick], axis=1)
+
+
+def test_sleeping_sticks_and_ball_change_no_bit(worlds, searched):
+    # the MJCF starts the sticks and the ball asleep (body sleep="init", flag sleep): their
+    # dofs are skipped until a grasp wakes them. A free stick has exactly zero velocity
+    # (the rules zero it on release), so sleeping may change only the cost: the same
+    # episodes with sleeping switched off must give the same bits
+    import mujoco
+    mj = worlds[0]
+    mj.reset()
+    assert mj.data.ntree_awake == 1                  # only the arm is awake at rest
+    M = np.concatenate([*searched, np.random.default_rng(4).uniform(-1, 1, (100, 12))])
+    asleep = mj.execute_batch(M)
+    awake = envs.load("planar_tools")
+    awake.model.opt.enableflags &= ~int(mujoco.mjtEnableBit.mjENBL_SLEEP)
+    awake.reset()
+    assert awake.data.ntree_awake == 4
+    assert (moved_sticks(asleep).any(axis=1)).sum() >= 100   # the grasps woke the sticks
+    assert awake.execute_batch(M).tobytes() == asleep.tobytes()
