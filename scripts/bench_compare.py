@@ -69,7 +69,7 @@ def figures(result: dict) -> dict[str, float]:
         for name, row in rows.items():
             if not isinstance(row, dict):
                 continue
-            for field in ("episodes_per_s", "mean_ms"):
+            for field in ("episodes_per_s", "mean_ms", "share"):
                 if field in row:
                     out[f"{section} {name}: {field}"] = row[field]
     return out
@@ -81,7 +81,7 @@ def best(results: list[dict]) -> dict[str, float]:
     out = {}
     for name in rounds[0]:
         values = [r[name] for r in rounds if name in r]
-        out[name] = max(values) if name.endswith("episodes_per_s") else min(values)
+        out[name] = max(values) if name.endswith(("episodes_per_s", "share")) else min(values)
     return out
 
 

@@ -125,5 +125,11 @@ def run(args) -> dict:
         results[key] = row
         print(f"{label:58s} {row['episodes_per_s']:9.0f} episodes/s  "
               f"({row['cpu_episodes_per_s']:.0f} per CPU second, best of {repeats} x {n})", flush=True)
+    # issue 11's first figure: the learner's path (one execute per call) as a share of the
+    # fastest way this same run found to do the same physics steps
+    floor_rate = max(floor["floor_one_call"]["episodes_per_s"], floor["floor_50_calls"]["episodes_per_s"])
+    share = results["mujoco_execute_random"]["episodes_per_s"] / floor_rate
+    results["mujoco_share_of_floor"] = {"share": share, "floor_episodes_per_s": floor_rate}
+    print(f"{'MuJoCo execute(m), random m, as a share of the floor':58s} {100 * share:8.1f} %", flush=True)
     results["mujoco_substeps"] = {"substeps": world.substeps, "timestep": float(world.model.opt.timestep)}
     return results

@@ -1,0 +1,45 @@
+"""`hacob-mj bench world` reports its figures (share of the floor included), and
+scripts/bench_compare.py reads and compares bench JSON as it says."""
+import importlib.util
+from argparse import Namespace
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_world_bench_reports_the_share_of_its_own_floor():
+    from hacob_mj.bench import world
+    out = world.run(Namespace(world_episodes=6, world_kinematic_episodes=50, world_repeats=1))
+    for key in ("mujoco_execute_random", "mujoco_execute_ball_moving", "kinematic_execute_random",
+                "floor_one_call", "floor_50_calls"):
+        assert out[key]["episodes_per_s"] > 0, key
+    floor = max(out["floor_one_call"]["episodes_per_s"], out["floor_50_calls"]["episodes_per_s"])
+    share = out["mujoco_share_of_floor"]
+    assert share["floor_episodes_per_s"] == floor
+    assert share["share"] == pytest.approx(out["mujoco_execute_random"]["episodes_per_s"] / floor)
+
+
+def load_compare():
+    spec = importlib.util.spec_from_file_location("bench_compare", ROOT / "scripts" / "bench_compare.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_compare_keeps_the_best_round_per_side_and_divides():
+    c = load_compare()
+    world = lambda rate, ms: {"world": {"mujoco_execute_random": {"episodes_per_s": rate, "episodes": 9},
+                                        "mujoco_substeps": {"substeps": 3}},
+                              "learner": {"F-RGB@100000": {"mean_ms": ms, "median_ms": 0.0}}}
+    trial = lambda s, rss: {"trial": {"env": "w", "condition": "c", "wall_time_s": s, "peak_rss_mib": rss}}
+    assert c.best([world(100.0, 2.0), world(150.0, 3.0)]) == {
+        "world mujoco_execute_random: episodes_per_s": 150.0, "learner F-RGB@100000: mean_ms": 2.0}
+    text = c.table([([world(100.0, 2.0)], [world(200.0, 1.0)]), ([trial(60.0, 250.0)], [trial(30.0, 240.0)])], "abc")
+    rows = text.strip().splitlines()
+    assert rows[0] == "| figure | abc | this tree | after / before |"
+    assert "| world mujoco_execute_random: episodes_per_s | 100 | 200 | 2.00 |" in rows
+    assert "| learner F-RGB@100000: mean_ms | 2 | 1 | 0.50 |" in rows
+    assert "| trial c on w: seconds | 60 | 30 | 0.50 |" in rows
+    assert "| trial c on w: peak RSS MiB | 250 | 240 | 0.96 |" in rows
