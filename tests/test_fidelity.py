@@ -122,3 +122,27 @@ def test_sleeping_sticks_and_ball_change_no_bit(worlds, searched):
     assert awake.data.ntree_awake == 4
     assert (moved_sticks(asleep).any(axis=1)).sum() >= 100   # the grasps woke the sticks
     assert awake.execute_batch(M).tobytes() == asleep.tobytes()
+
+
+def test_a_stick_sleeps_only_while_free_and_wakes_at_each_grasp():
+    # grasp, hold still, move, release, rest, grasp again: the held stick stays awake even
+    # when the arm is still (the weld keeps it), falls asleep three control steps after
+    # its release and wakes at the next grasp; every position as with sleeping off
+    import mujoco
+    from test_kinematic_rules import CLOSED, HANDLE1, OPEN, offset_from, trajectory
+    q_grasp = offset_from(HANDLE1, 0.05, q0=(0.5, 0.3, 0.2))
+    q_after = q_grasp + np.array([0.1, -0.05, 0.1])
+    cmd = trajectory([(0, q_grasp, OPEN), (5, q_grasp, CLOSED), (15, q_after, CLOSED), (20, q_after, OPEN),
+                      (35, q_after, CLOSED), (40, q_grasp, CLOSED)])
+    asleep_on, awake_off = envs.load("planar_tools"), envs.load("planar_tools")
+    awake_off.model.opt.enableflags &= ~int(mujoco.mjtEnableBit.mjENBL_SLEEP)
+    awake_off.reset()
+    trees = []
+    rec = asleep_on.run_commands(cmd, on_step=lambda t, m, d: trees.append(int(d.ntree_awake)))
+    held = rec["held"][:, 0]
+    assert held[5:20].all() and not held[20:35].any() and held[35:].all()
+    assert trees[:5] == [1] * 5 and trees[5:23] == [2] * 18 and trees[23:35] == [1] * 12 and trees[35:] == [2] * 15
+    other = awake_off.run_commands(cmd)
+    assert rec["qpos"].tobytes() == other["qpos"].tobytes()
+    assert rec["outcome"].tobytes() == other["outcome"].tobytes()
+    assert np.abs(rec["magnets"][-1, 0, :2] - P.rest_magnet(0)).max() > 0.1      # the stick did move
