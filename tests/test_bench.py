@@ -1,12 +1,9 @@
 """`hacob-mj bench world` reports its figures (share of the floor included), and
 scripts/bench_compare.py reads and compares bench JSON as it says."""
-import importlib.util
 from argparse import Namespace
-from pathlib import Path
 
 import pytest
-
-ROOT = Path(__file__).resolve().parents[1]
+from scripts_path import load_script
 
 
 def test_world_bench_reports_the_share_of_its_own_floor():
@@ -21,15 +18,8 @@ def test_world_bench_reports_the_share_of_its_own_floor():
     assert share["share"] == pytest.approx(out["mujoco_execute_random"]["episodes_per_s"] / floor)
 
 
-def load_compare():
-    spec = importlib.util.spec_from_file_location("bench_compare", ROOT / "scripts" / "bench_compare.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 def test_compare_keeps_the_best_round_per_side_and_divides():
-    c = load_compare()
+    c = load_script("bench_compare")
     world = lambda rate, ms: {"world": {"mujoco_execute_random": {"episodes_per_s": rate, "episodes": 9},
                                         "mujoco_substeps": {"substeps": 3}},
                               "learner": {"F-RGB@100000": {"mean_ms": ms, "median_ms": 0.0}}}

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .nn_index import _EPS32, _REL, sqdist
+from .nn_index import _EPS32, _REL, StoredPoints, sqdist
 
 
 class _Group:
@@ -43,7 +43,7 @@ class _Group:
         self.n = n + 1
 
 
-class GroupedIndex:
+class GroupedIndex(StoredPoints):
     """Points in ``dim`` dimensions, ids 0, 1, ... in insertion order, grouped by their
     exact values at the coordinates ``discrete`` (any values work; few distinct ones are
     what makes it fast)."""
@@ -53,34 +53,16 @@ class GroupedIndex:
         if dim < 1 or not discrete or discrete[0] < 0 or discrete[-1] >= dim:
             raise ValueError(f"grouped index: discrete coordinates must be a non-empty subset of 0..{dim - 1}; "
                              f"got {discrete}")
-        self.dim = int(dim)
+        super().__init__(dim, capacity)
         self.discrete = np.array(discrete, dtype=np.intp)
         self.continuous = np.array([j for j in range(dim) if j not in set(discrete)], dtype=np.intp)
-        self._p = np.empty((capacity, self.dim))
-        self._n = 0
         self._sq_max = 0.0                      # max |p_continuous|^2, for the margin
         self._groups: dict[bytes, _Group] = {}
         self._values = np.empty((0, len(discrete)))   # each group's discrete values, in order
         self._order: list[_Group] = []
 
-    def __len__(self) -> int:
-        return self._n
-
-    @property
-    def points(self) -> np.ndarray:
-        """A read-only view of the stored points (n, dim)."""
-        view = self._p[: self._n]
-        view.flags.writeable = False
-        return view
-
     def add(self, x) -> int:
-        x = np.asarray(x, dtype=float)
-        if x.shape != (self.dim,):
-            raise ValueError(f"index point must have shape ({self.dim},); got {x.shape}")
-        n = self._n
-        if n == self._p.shape[0]:
-            self._p = np.concatenate([self._p, np.empty_like(self._p)])
-        self._p[n] = x
+        x, n = self._append(x)
         xd = x[self.discrete] + 0.0             # + 0.0: -0.0 and 0.0 are one pattern
         key = xd.tobytes()
         group = self._groups.get(key)
@@ -93,7 +75,6 @@ class GroupedIndex:
         sq = float(xc @ xc)
         if sq > self._sq_max:
             self._sq_max = sq
-        self._n = n + 1
         return n
 
     def _candidates(self, x: np.ndarray) -> np.ndarray:

@@ -44,24 +44,16 @@ def sqdist(points: np.ndarray, x: np.ndarray) -> np.ndarray:
     return np.add.reduce(d * d, axis=1)
 
 
-class ExactIndex:
-    """Points in ``dim`` dimensions, ids 0, 1, ... in insertion order."""
+class StoredPoints:
+    """Points in ``dim`` dimensions in a growable array, ids 0, 1, ... in insertion order:
+    what every index here stores, whatever it builds on top."""
 
-    def __init__(self, dim: int, use_tree: bool | None = None, capacity: int = 1024):
+    def __init__(self, dim: int, capacity: int = 1024):
         if dim < 1:
             raise ValueError(f"index dimension must be >= 1; got {dim}")
         self.dim = int(dim)
-        self.use_tree = dim <= TREE_MAX_DIM if use_tree is None else bool(use_tree)
         self._p = np.empty((capacity, self.dim))
-        # the filter's copy: float32, one row per dimension, and |p|^2
-        self._pt = np.empty((0 if self.use_tree else self.dim, capacity), dtype=np.float32)
-        self._sq = np.empty(0 if self.use_tree else capacity, dtype=np.float32)
-        self._sq_max = 0.0
         self._n = 0
-        # tree mode: [0, _nb) in the bulk tree, [_nb, _nr) in the recent tree, then the buffer
-        self._trees: list[tuple[cKDTree, int]] = []     # (tree, id of its first point)
-        self._nb = 0
-        self._nr = 0
 
     def __len__(self) -> int:
         return self._n
@@ -73,25 +65,46 @@ class ExactIndex:
         view.flags.writeable = False
         return view
 
-    def add(self, x) -> int:
+    def _append(self, x) -> tuple[np.ndarray, int]:
+        """Store x (validated) and return it as float64 with its id."""
         x = np.asarray(x, dtype=float)
         if x.shape != (self.dim,):
             raise ValueError(f"index point must have shape ({self.dim},); got {x.shape}")
         n = self._n
         if n == self._p.shape[0]:
             self._p = np.concatenate([self._p, np.empty_like(self._p)])
-            if not self.use_tree:
+        self._p[n] = x
+        self._n = n + 1
+        return x, n
+
+
+class ExactIndex(StoredPoints):
+    """Points in ``dim`` dimensions, ids 0, 1, ... in insertion order."""
+
+    def __init__(self, dim: int, use_tree: bool | None = None, capacity: int = 1024):
+        super().__init__(dim, capacity)
+        self.use_tree = dim <= TREE_MAX_DIM if use_tree is None else bool(use_tree)
+        # the filter's copy: float32, one row per dimension, and |p|^2
+        self._pt = np.empty((0 if self.use_tree else self.dim, capacity), dtype=np.float32)
+        self._sq = np.empty(0 if self.use_tree else capacity, dtype=np.float32)
+        self._sq_max = 0.0
+        # tree mode: [0, _nb) in the bulk tree, [_nb, _nr) in the recent tree, then the buffer
+        self._trees: list[tuple[cKDTree, int]] = []     # (tree, id of its first point)
+        self._nb = 0
+        self._nr = 0
+
+    def add(self, x) -> int:
+        x, n = self._append(x)
+        if not self.use_tree:
+            if n == self._pt.shape[1]:
                 self._pt = np.concatenate([self._pt, np.empty_like(self._pt)], axis=1)
                 self._sq = np.concatenate([self._sq, np.empty_like(self._sq)])
-        self._p[n] = x
-        if not self.use_tree:
             x32 = x.astype(np.float32)
             self._pt[:, n] = x32
             self._sq[n] = x32 @ x32
             sq = float(x @ x)
             if sq > self._sq_max:
                 self._sq_max = sq
-        self._n = n + 1
         if self.use_tree and self._n - self._nr >= BUFFER:
             self._rebuild()
         return n
