@@ -77,8 +77,11 @@ class GroupedIndex(StoredPoints):
             self._sq_max = sq
         return n
 
-    def _candidates(self, x: np.ndarray) -> np.ndarray:
-        """Ids whose approximate squared distance is within a safe margin of the minimum."""
+    def _candidates(self, x: np.ndarray, k: int = 1) -> np.ndarray:
+        """Ids whose approximate squared distance is within a safe margin of the minimum
+        (``nearest``'s candidates: only k = 1)."""
+        if k != 1:
+            raise ValueError("the grouped index answers only the nearest (k = 1)")
         xc = x[self.continuous]
         x32 = xc.astype(np.float32)
         xx = float(xc @ xc)
@@ -104,17 +107,3 @@ class GroupedIndex(StoredPoints):
         limit = best + 2.0 * bound + _REL * max(best, 0.0)
         return np.concatenate([group.ids[: group.n][approx <= limit - offset]
                                for group, approx, offset in scanned])
-
-    def nearest(self, x) -> tuple[np.ndarray, float]:
-        """(ids of every point at the exact minimum distance, ascending; that squared
-        distance). Empty ids and inf when nothing is stored."""
-        if self._n == 0:
-            return np.empty(0, dtype=np.intp), float("inf")
-        x = np.asarray(x, dtype=float)
-        cand = self._candidates(x)
-        d = sqdist(self._p[cand], x)
-        dmin = d.min()
-        ids = cand[d == dmin]
-        if ids.shape[0] > 1:
-            ids = np.unique(ids)
-        return ids, float(dmin)

@@ -77,6 +77,24 @@ class StoredPoints:
         self._n = n + 1
         return x, n
 
+    def _candidates(self, x: np.ndarray, k: int) -> np.ndarray:  # pragma: no cover - abstract
+        """Distinct ids, a superset of the k nearest (ties at the k-th included)."""
+        raise NotImplementedError
+
+    def nearest(self, x) -> tuple[np.ndarray, float]:
+        """(ids of every point at the exact minimum distance, ascending; that squared
+        distance). Empty ids and inf when nothing is stored."""
+        if self._n == 0:
+            return np.empty(0, dtype=np.intp), float("inf")
+        x = np.asarray(x, dtype=float)
+        cand = self._candidates(x, 1)
+        d = sqdist(self._p[cand], x)
+        dmin = d.min()
+        ids = cand[d == dmin]
+        if ids.shape[0] > 1:
+            ids = np.unique(ids)
+        return ids, float(dmin)
+
 
 class ExactIndex(StoredPoints):
     """Points in ``dim`` dimensions, ids 0, 1, ... in insertion order."""
@@ -157,20 +175,6 @@ class ExactIndex(StoredPoints):
         return np.concatenate(parts)
 
     # -- exact answers ---------------------------------------------------------------------
-
-    def nearest(self, x) -> tuple[np.ndarray, float]:
-        """(ids of every point at the exact minimum distance, ascending; that squared
-        distance). Empty ids and inf when nothing is stored."""
-        if self._n == 0:
-            return np.empty(0, dtype=np.intp), float("inf")
-        x = np.asarray(x, dtype=float)
-        cand = self._candidates(x, 1)
-        d = sqdist(self._p[cand], x)
-        dmin = d.min()
-        ids = cand[d == dmin]
-        if ids.shape[0] > 1:
-            ids = np.unique(ids)
-        return ids, float(dmin)
 
     def knn(self, x, k: int) -> np.ndarray:
         """Ids of the k nearest points (all if fewer), by (exact distance, id)."""
