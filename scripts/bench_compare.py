@@ -107,6 +107,7 @@ def main(argv=None) -> int:
     if args.rounds < 1:
         parser.error("--rounds must be >= 1")
     two_cores = (os.cpu_count() or 1) >= 2
+    args.out = args.out.resolve()          # the benches run in a temporary folder
     args.out.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:
         base_tree = Path(tmp)
