@@ -19,7 +19,7 @@ def wrap(angle: np.ndarray) -> np.ndarray:
     return (angle + 1.0) % 2.0 - 1.0
 
 
-# the rest of the sticks and the ball (DESIGN.md section 3), as arrays once
+# the arm's segment lengths and the rest of the sticks and the ball (DESIGN.md section 3), built once
 _LENGTHS = tuple(float(s) for s in P.SEGMENTS)
 REST_HANDLE = np.array([[s[1], s[2]] for s in P.STICKS])
 REST_MAGNET = np.array([P.rest_magnet(i) for i in range(len(P.STICKS))])
