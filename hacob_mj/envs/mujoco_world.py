@@ -23,7 +23,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from ..dmp import N_STEPS, check_motor, commands as dmp_commands
+from ..dmp import N_STEPS, check_motor, checked_commands, commands as dmp_commands
 from .base import SimulationError, World
 from .deadbeat import check_model
 from .layout import OutcomeLayout
@@ -216,7 +216,8 @@ class MujocoToolWorld(World):
             self._running.release()
 
     def _execute_batch(self, M: np.ndarray) -> np.ndarray:
-        traj = dmp_commands(M, self.n_dmps)          # (n, 50, d)
+        # M is validated by execute_batch: only the DMPs' own [-1, 1] clip, not a second check
+        traj = checked_commands(np.clip(M, -1.0, 1.0), self.n_dmps)          # (n, 50, d)
         ctrl = np.ascontiguousarray(traj[:, :, self.command_of_actuator])       # (n, 50, nu)
         out = np.empty((M.shape[0], self.sensory_dim))
         with self._exclusive():
