@@ -196,3 +196,31 @@ def test_findings_say_which_hold_and_by_how_much():
     short = findings(_report(conds, tests, iterations=30_000))
     assert [f["verdict"] for f in short] == ["not comparable"] * 3
     assert findings(_report({"F-RmB": _cond()}))[0]["verdict"] == "no data"
+
+
+def test_the_median_interval_is_the_order_statistics_one():
+    from hacob_mj.analysis.stats import median_ci
+    lo, hi, cover = median_ci(np.arange(1, 51))         # n = 50: the 18th and 33rd values
+    assert (lo, hi) == (18.0, 33.0) and 0.95 <= cover < 0.97
+    assert median_ci([3, 1, 2])[:2] == (1.0, 3.0) and median_ci([3, 1, 2])[2] == pytest.approx(0.75)
+    lo, hi, cover = median_ci(np.arange(1, 7))          # n = 6: min and max, 31/32
+    assert (lo, hi, cover) == (1.0, 6.0, pytest.approx(31 / 32))
+    with pytest.raises(ValueError, match="at least one finite"):
+        median_ci([1.0, float("nan")])
+
+
+def test_the_object_finding_says_when_the_paper_is_beyond_our_trial_count():
+    from hacob_mj.analysis.findings import findings
+    conds = {c: _cond(object_median=m) for c, m in
+             (("H-RMB", 2200), ("H-P-AMB", 1500), ("H-GR-AMB", 1200), ("H-P-AMB-CTC", 2300))}
+    for c, centre in (("H-RMB", 2200), ("H-P-AMB", 1500), ("H-GR-AMB", 1200), ("H-P-AMB-CTC", 2300)):
+        conds[c]["per_trial"] = [{"exploration": {"object": centre + d}} for d in range(-100, 101, 10)]
+    order, _, gr = findings(_report(conds))
+    assert "H-RMB 0 (not tested)" in gr["text"]                 # no test in this report: said, not a crash
+    # 21 trials spread +-100 around each median: only H-P-AMB (1500 against 2440) is out
+    assert order["outside_ci"] == ["H-P-AMB"]
+    assert "outside the 95 % interval of our median (order statistics) for H-P-AMB (2440 against [1450, 1550])" \
+        in order["text"]
+    for c in conds:
+        conds[c]["per_trial"] = conds[c]["per_trial"][:5]       # too few for a 95 % interval
+    assert findings(_report(conds))[0]["outside_ci"] == []

@@ -2,7 +2,9 @@
 
 Three findings of the paper are checked, each with a verdict and a sentence of numbers:
 
-1. the ordering of the conditions on object exploration (Fig. 5 medians, where transcribed);
+1. the ordering of the conditions on object exploration (Fig. 5 medians, where transcribed),
+   and whether each paper median lies outside the 95 % order-statistic interval of ours
+   ("beyond what the trial count explains");
 2. the overlapping-waves percentages (Table 1), each against ours with a Fisher exact test
    of the two counts (ours of n, theirs of 100): "beyond what the trial counts explain"
    when p < 0.05;
@@ -15,7 +17,7 @@ when the trials are shorter than the paper's.
 from __future__ import annotations
 
 from . import published
-from .stats import fisher
+from .stats import fisher, median_ci
 
 ALPHA = 0.05
 GR = "H-GR-AMB"
@@ -60,8 +62,27 @@ def object_ordering(report: dict) -> dict:
             f"Ours: {_ranked(ours_order, ours)}. Ours / paper: {ratio}.")
     if swaps:
         text += " Out of the paper's order: " + "; ".join(swaps) + " (Mann-Whitney, ours)."
+    cis = _median_cis(conds, paper)
+    outside = [c for c in theirs_order if c in cis and not cis[c][0] <= paper[c] <= cis[c][1]]
+    if outside:
+        text += (" Beyond what the trial count explains: the paper's median lies outside the 95 % "
+                 "interval of our median (order statistics) for "
+                 + ", ".join(f"{c} ({paper[c]:g} against [{cis[c][0]:g}, {cis[c][1]:g}])" for c in outside) + ".")
     return {"finding": "object exploration ordering", "verdict": "holds" if not swaps else "does not hold",
-            "paper": paper, "ours": ours, "text": text}
+            "paper": paper, "ours": ours, "median_ci": {c: list(v) for c, v in cis.items()},
+            "outside_ci": outside, "text": text}
+
+
+def _median_cis(conds: dict, names) -> dict[str, tuple[float, float]]:
+    """95 % interval of each condition's median object cells, where its per-trial values
+    are in the report and give the interval 95 % coverage (6 trials or more)."""
+    out = {}
+    for c in names:
+        values = [t["exploration"]["object"] for t in conds[c].get("per_trial", [])]
+        if len(values) >= 6:
+            lo, hi, _ = median_ci(values)
+            out[c] = (lo, hi)
+    return out
 
 
 def waves_percentages(report: dict) -> dict:
@@ -106,7 +127,7 @@ def gr_abrupt_changes(report: dict) -> dict:
     weak = all(t is not None and t["p"] < ALPHA for t in tests.values())
     verdict = "holds" if above and strong else ("partly" if above and weak else "does not hold")
     text = (f"Median abrupt changes: H-GR-AMB {gr:g} (paper 6) against "
-            + ", ".join(f"{c} {m:g} ({_p(tests[c]['p'])})" for c, m in others.items())
+            + ", ".join(f"{c} {m:g} ({_p(tests[c]['p']) if tests[c] else 'not tested'})" for c, m in others.items())
             + f"; the paper: p < {published.GR_ABRUPT_P:g} against every other condition.")
     return {"finding": "abrupt changes of H-GR-AMB", "verdict": verdict, "ours_median": gr,
             "paper_median": published.TABLE1[GR]["abrupt_changes_median"],

@@ -57,6 +57,25 @@ def binomial_ci(k: int, n: int, level: float = 0.95) -> tuple[float, float]:
     return 100.0 * float(ci.low), 100.0 * float(ci.high)
 
 
+def median_ci(values, level: float = 0.95) -> tuple[float, float, float]:
+    """Distribution-free interval for a median from order statistics: (lo, hi, coverage).
+
+    The j-th smallest and j-th largest of n values bracket the median with probability
+    1 - 2 P(Binomial(n, 1/2) < j); j is the largest rank that keeps this at or above
+    ``level``. Below 6 values no pair reaches 95 %: the interval is then (min, max), and
+    ``coverage`` says how much less it is.
+    """
+    from scipy.stats import binom
+    x = np.sort(np.asarray(values, dtype=float))
+    n = x.size
+    if n < 1 or not np.all(np.isfinite(x)):
+        raise ValueError(f"median_ci: need at least one finite value, got {n} value(s)")
+    j = 1
+    while j + 1 <= (n + 1) // 2 and 1 - 2 * binom.cdf(j, n, 0.5) >= level:
+        j += 1
+    return float(x[j - 1]), float(x[n - j]), float(1 - 2 * binom.cdf(j - 1, n, 0.5))
+
+
 def fisher(k1: int, n1: int, k2: int, n2: int) -> float:
     """Two-sided Fisher exact test of two proportions k1 / n1 and k2 / n2: p."""
     from scipy.stats import fisher_exact

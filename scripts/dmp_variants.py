@@ -1,0 +1,243 @@
+"""Random motor babbling under the DMP variants found in public copies of ``pydmps``,
+against the authors' random-babbling numbers (docs/authors-data.md, "Random babbling").
+
+    .venv/bin/python scripts/dmp_variants.py [--episodes 600000] [--seed 0] [--out DIR]
+    .venv/bin/python scripts/dmp_variants.py --early H-P-AMB,F-RGB --seeds 8 [--out DIR]
+
+DESIGN.md section 3 fixes the world's DMP, and the world keeps it. The 2016 code used
+Forestier's ``pydmps`` fork at a commit the stored copies do not hold, so its DMP is not
+known for certain. This measures what each variant gives, on the kinematic world's rules
+with clipped commands, in blocks of 100 000 random episodes (one F-RmB trial each):
+'stick' and 'object' shares against the authors' exact mean curves
+(``hacob_mj/reference/authors.npz``), and the exploration of each block (median over
+blocks) against the paper's Fig. 5 values that the project has (``published.py``).
+
+A variant is (centres, widths, forcing). The centres are x values spaced evenly from
+``first`` to ``last`` (c = -ln x); the widths are ``B^1.5 / c`` ("B15") or
+``8 B^2 / c^1.5`` ("8B2"); the forcing term is scaled by (goal - y0) or not:
+- ``design``: DESIGN.md section 3, as ``hacob_mj.dmp`` rolls it out;
+- ``vendored-75b80b7``: explauto's copy of pydmps (``explauto/models/pydmps/
+  dmp_discrete.py``, commit 75b80b7): centres 0.4-0.8, B15 widths, forcing not scaled;
+- ``vendored-2d2ec8a``: the same file at commit 2d2ec8a, its branch for 2 basis functions:
+  centres 0.5-0.8, 8B2 widths, forcing not scaled;
+- ``2d2ec8a-scaled``: that one with the forcing scaled, to tell its two changes apart.
+
+``--early CONDITIONS`` runs learners instead: seeds 0..n-1 of each condition for 10 000
+iterations on the kinematic rules driven by each variant's DMP, and gives their mean
+'stick' and 'object' shares in the windows of docs/authors-data.md ("Early dynamics")
+beside the authors' exact curves where the package has them.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from hacob_mj import dmp, envs  # noqa: E402
+from hacob_mj.analysis.behaviour import OBJECT, STICK, behaviour  # noqa: E402
+from hacob_mj.analysis.exploration import exploration  # noqa: E402
+from hacob_mj.analysis.published import FIG5_MEDIANS  # noqa: E402
+from hacob_mj.envs.kinematic import KinematicPlanarWorld, outcome, simulate  # noqa: E402
+from hacob_mj.experiment.trial import run_trial  # noqa: E402
+from hacob_mj.reference.authors import load_reference  # noqa: E402
+
+BLOCK = 100_000          # episodes of one F-RmB trial
+CHUNK = 20_000           # episodes rolled out at once
+
+
+@dataclass(frozen=True)
+class Variant:
+    first: float
+    last: float
+    widths: str          # "B15" or "8B2"
+    scaled: bool         # forcing term times (goal - y0)
+
+    def basis(self) -> tuple[np.ndarray, np.ndarray]:
+        c = -np.log(np.linspace(self.first, self.last, dmp.N_BFS))
+        if self.widths == "B15":
+            h = dmp.N_BFS ** 1.5 / c
+        elif self.widths == "8B2":
+            h = 8.0 * dmp.N_BFS ** 2 / c ** 1.5
+        else:
+            raise ValueError(f"unknown width rule {self.widths!r}")
+        return c, h
+
+
+VARIANTS = {
+    "design": Variant(np.exp(-1.0), 1.05 - np.exp(-1.0), "B15", True),
+    "vendored-75b80b7": Variant(0.4, 0.8, "B15", False),
+    "vendored-2d2ec8a": Variant(0.5, 0.8, "8B2", False),
+    "2d2ec8a-scaled": Variant(0.5, 0.8, "8B2", True),
+}
+
+
+def commands(m: np.ndarray, v: Variant) -> np.ndarray:
+    """The clipped per-step commands (n, 50, 4) of parameters ``m`` (n, 12) in [-1, 1],
+    integrated step by step as pydmps does (y0 = 0, dy0 = 0)."""
+    c, h = v.basis()
+    n = m.shape[0]
+    w = dmp.WEIGHT_SCALE * m[:, : dmp.N_DMPS * dmp.N_BFS].reshape(n, dmp.N_DMPS, dmp.N_BFS)
+    goal = m[:, dmp.N_DMPS * dmp.N_BFS:]
+    y = np.zeros_like(goal)
+    dy = np.zeros_like(goal)
+    out = np.empty((n, dmp.N_STEPS, dmp.N_DMPS))
+    x = 1.0
+    for t in range(dmp.N_STEPS):
+        x += -dmp.ALPHA_X * x * dmp.DT
+        psi = np.exp(-h * (x - c) ** 2)
+        f = x * (w @ psi) / psi.sum()
+        if v.scaled:
+            f = f * goal
+        ddy = dmp.ALPHA_Y * (dmp.BETA_Y * (goal - y) - dy) + f
+        dy = dy + ddy * dmp.DT
+        y = y + dy * dmp.DT
+        out[:, t] = y
+    return np.clip(out, -1.0, 1.0)
+
+
+class VariantWorld(KinematicPlanarWorld):
+    """The kinematic world's rules driven by a variant's DMP (not a registered world)."""
+
+    def __init__(self, variant: Variant):
+        super().__init__()
+        self.variant = variant
+
+    def _execute_batch(self, M: np.ndarray) -> np.ndarray:
+        rec = simulate(commands(np.clip(M, -1.0, 1.0), self.variant))
+        return outcome(rec["hand"], rec["gripper"], rec["magnets"], rec["ball"])
+
+
+WINDOWS = ((1000, 3000), (3000, 5000), (5000, 10000))
+EARLY_ITERATIONS = 10_000
+
+
+def early(v: Variant, condition: str, seeds: int) -> dict:
+    """Mean 'stick' / 'object' % per window over ``seeds`` trials of ``condition``
+    (rows counted as the authors counted iterations, bootstrap included)."""
+    world = VariantWorld(v)
+    shares = []
+    for seed in range(seeds):
+        codes = behaviour(np.asarray(run_trial(world, condition, EARLY_ITERATIONS, seed).log.s), world.spec.behaviour)
+        shares.append([[100.0 * np.mean(codes[a:b] == k) for k in (STICK, OBJECT)] for a, b in WINDOWS])
+    shares = np.asarray(shares)
+    return {"mean": shares.mean(axis=0).tolist(),
+            "se": (shares.std(axis=0, ddof=1) / np.sqrt(seeds)).tolist() if seeds > 1 else None}
+
+
+def authors_windows(ref: dict, condition: str) -> list | None:
+    if f"{condition}/stick" not in ref:
+        return None
+    it = ref["iterations"]
+    return [[float(np.mean(ref[f"{condition}/{b}"][(it >= a) & (it < e)])) for b in ("stick", "object")]
+            for a, e in WINDOWS]
+
+
+def early_table(names, conditions, seeds: int) -> tuple[str, dict]:
+    ref = load_reference()
+    results, lines = {}, [f"Learners on the kinematic rules under each DMP, seeds 0-{seeds - 1}, "
+                          f"{EARLY_ITERATIONS} iterations: mean 'stick' / 'object' % (± standard error).", "",
+                          "| condition | DMP | " + " | ".join(f"{a // 1000}k-{b // 1000}k" for a, b in WINDOWS) + " |",
+                          "| --- | --- |" + " ---: |" * len(WINDOWS)]
+    for c in conditions:
+        theirs = authors_windows(ref, c)
+        if theirs is not None:
+            lines.append(f"| {c} | authors (exact curves) | "
+                         + " | ".join(f"{st:.1f} / {ob:.1f}" for st, ob in theirs) + " |")
+        for name in names:
+            r = results.setdefault(c, {})[name] = early(VARIANTS[name], c, seeds)
+            se = r["se"] or [[0.0, 0.0]] * len(WINDOWS)
+            lines.append(f"| {c} | {name} | " + " | ".join(
+                f"{m[0]:.1f} ± {e[0]:.1f} / {m[1]:.1f} ± {e[1]:.1f}" for m, e in zip(r["mean"], se)) + " |")
+            print(lines[-1], flush=True)
+    return "\n".join(lines) + "\n", results
+
+
+def measure(v: Variant, episodes: int, seed: int) -> dict:
+    """Shares and per-block exploration of ``episodes`` random episodes (a multiple of BLOCK)."""
+    spec = envs.spec("planar_tools_kinematic")
+    rng = np.random.default_rng(seed)
+    counts = np.zeros(3, dtype=np.int64)
+    blocks = []
+    for _ in range(episodes // BLOCK):
+        s = []
+        for _ in range(BLOCK // CHUNK):
+            rec = simulate(commands(rng.uniform(-1.0, 1.0, (CHUNK, dmp.N_PARAMS)), v))
+            s.append(outcome(rec["hand"], rec["gripper"], rec["magnets"], rec["ball"]))
+        s = np.clip(np.concatenate(s), spec.sensory_low, spec.sensory_high)
+        counts += np.bincount(behaviour(s, spec.behaviour), minlength=3)
+        blocks.append(exploration(s, spec))
+    n = int(counts.sum())
+    share = {name: 100.0 * counts[k] / n for name, k in (("stick", STICK), ("object", OBJECT))}
+    se = {name: 100.0 * np.sqrt(p / 100 * (1 - p / 100) / n) for name, p in share.items()}
+    cells = {k: float(np.median([b[k] for b in blocks])) for k in blocks[0]}
+    cells["box_authors"] = float(np.median([b["box"] + 1 for b in blocks]))   # "none" counted
+    return {"episodes": n, "share": share, "se": se, "cells": cells}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--episodes", type=int, default=600_000, help=f"a multiple of {BLOCK}")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--variants", default=",".join(VARIANTS), help="comma-separated names")
+    ap.add_argument("--out", type=Path, default=None, help="folder for dmp_variants.md and .json")
+    ap.add_argument("--early", default=None, help="comma-separated conditions: run learners instead")
+    ap.add_argument("--seeds", type=int, default=8, help="trials per condition and DMP with --early")
+    a = ap.parse_args(argv)
+    names = [x for x in a.variants.split(",") if x]
+    unknown = [x for x in names if x not in VARIANTS]
+    if unknown:
+        ap.error(f"unknown variant(s) {unknown}; known: {sorted(VARIANTS)}")
+    if a.episodes < BLOCK or a.episodes % BLOCK:
+        ap.error(f"--episodes must be a positive multiple of {BLOCK}, got {a.episodes}")
+    if a.early is not None:
+        from hacob_mj.agent.conditions import CONDITIONS
+        conditions = [c for c in a.early.split(",") if c]
+        bad = [c for c in conditions if c not in CONDITIONS]
+        if bad or not conditions or a.seeds < 1:
+            ap.error(f"--early needs known conditions (got {bad or conditions}) and --seeds >= 1")
+        text, results = early_table(names, conditions, a.seeds)
+        print(text)
+        if a.out is not None:
+            a.out.mkdir(parents=True, exist_ok=True)
+            (a.out / "dmp_variants_early.md").write_text(text)
+            (a.out / "dmp_variants_early.json").write_text(json.dumps(results, indent=1))
+        return 0
+    ref = load_reference()
+    authors = {b: float(np.mean(ref[f"F-RmB/{b}"])) for b in ("stick", "object")}
+    paper = {k: FIG5_MEDIANS[k]["F-RmB"] for k in ("stick_1", "stick_2", "object", "box_authors")}
+    results = {}
+    for name in names:
+        results[name] = measure(VARIANTS[name], a.episodes, a.seed)
+        r = results[name]
+        print(f"{name}: stick {r['share']['stick']:.3f} ± {r['se']['stick']:.3f} %, "
+              f"object {r['share']['object']:.4f} ± {r['se']['object']:.4f} %, cells {r['cells']}", flush=True)
+    lines = [f"Random motor babbling, {a.episodes} episodes per variant (seed {a.seed}), clipped "
+             "commands, kinematic rules; exploration: median over blocks of 100 000 episodes.", "",
+             "| variant | 'stick' % | 'object' % | stick 1 cells | stick 2 cells | object cells | boxes (authors' count) |",
+             "| --- | ---: | ---: | ---: | ---: | ---: | ---: |"]
+    def cell(v):
+        return "-" if v is None else f"{v:g}"
+    lines.append(f"| authors (exact curves; Fig. 5) | {authors['stick']:.3f} | {authors['object']:.4f} | "
+                 + " | ".join(cell(paper[k]) for k in ("stick_1", "stick_2", "object", "box_authors")) + " |")
+    for name, r in results.items():
+        lines.append(f"| {name} | {r['share']['stick']:.3f} ± {r['se']['stick']:.3f} | "
+                     f"{r['share']['object']:.4f} ± {r['se']['object']:.4f} | "
+                     + " | ".join(f"{r['cells'][k]:g}" for k in ("stick_1", "stick_2", "object", "box_authors")) + " |")
+    text = "\n".join(lines) + "\n"
+    print(text)
+    if a.out is not None:
+        a.out.mkdir(parents=True, exist_ok=True)
+        (a.out / "dmp_variants.md").write_text(text)
+        (a.out / "dmp_variants.json").write_text(json.dumps({"authors": authors, "paper": paper,
+                                                             "results": results}, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
