@@ -224,3 +224,19 @@ def test_the_object_finding_says_when_the_paper_is_beyond_our_trial_count():
     for c in conds:
         conds[c]["per_trial"] = conds[c]["per_trial"][:5]       # too few for a 95 % interval
     assert findings(_report(conds))[0]["outside_ci"] == []
+
+
+def test_a_figure_saved_twice_has_the_same_bytes(tmp_path, monkeypatch):
+    """Regenerating a committed report from the same trials, on another day, must not
+    churn its PDFs (matplotlib dates a PDF by SOURCE_DATE_EPOCH, else by the clock)."""
+    import matplotlib.pyplot as plt
+    from hacob_mj.analysis.figures import save_figure
+    out = []
+    for k in range(2):
+        monkeypatch.setenv("SOURCE_DATE_EPOCH", str(86_400 * (1 + k)))
+        fig, ax = plt.subplots()
+        ax.plot([0, 1], [1, 0])
+        (tmp_path / str(k)).mkdir()
+        save_figure(fig, tmp_path / str(k), "f")
+        out.append({ext: (tmp_path / str(k) / f"f.{ext}").read_bytes() for ext in ("png", "pdf")})
+    assert out[0] == out[1]

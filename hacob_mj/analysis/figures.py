@@ -45,7 +45,9 @@ def save_figure(fig, out: Path, name: str) -> list[str]:
     files = []
     for ext in ("png", "pdf"):
         path = out / f"{name}.{ext}"
-        fig.savefig(path, dpi=150 if ext == "png" else None, bbox_inches="tight")
+        # no creation date in the PDF: a report regenerated from the same trials has the same bytes
+        fig.savefig(path, dpi=150 if ext == "png" else None, bbox_inches="tight",
+                    metadata={"CreationDate": None} if ext == "pdf" else None)
         files.append(path.name)
     plt.close(fig)
     return files
