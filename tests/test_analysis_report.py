@@ -205,8 +205,10 @@ def test_the_median_interval_is_the_order_statistics_one():
     assert median_ci([3, 1, 2])[:2] == (1.0, 3.0) and median_ci([3, 1, 2])[2] == pytest.approx(0.75)
     lo, hi, cover = median_ci(np.arange(1, 7))          # n = 6: min and max, 31/32
     assert (lo, hi, cover) == (1.0, 6.0, pytest.approx(31 / 32))
-    with pytest.raises(ValueError, match="at least one finite"):
+    with pytest.raises(ValueError, match="must be finite, got nan among 2"):
         median_ci([1.0, float("nan")])
+    with pytest.raises(ValueError, match="at least one value"):
+        median_ci([])
 
 
 def test_the_object_finding_says_when_the_paper_is_beyond_our_trial_count():

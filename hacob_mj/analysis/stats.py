@@ -68,8 +68,10 @@ def median_ci(values, level: float = 0.95) -> tuple[float, float, float]:
     from scipy.stats import binom
     x = np.sort(np.asarray(values, dtype=float))
     n = x.size
-    if n < 1 or not np.all(np.isfinite(x)):
-        raise ValueError(f"median_ci: need at least one finite value, got {n} value(s)")
+    if n < 1:
+        raise ValueError("median_ci: need at least one value, got none")
+    if not np.all(np.isfinite(x)):
+        raise ValueError(f"median_ci: values must be finite, got {x[~np.isfinite(x)][0]} among {n}")
     j = 1
     while j + 1 <= (n + 1) // 2 and 1 - 2 * binom.cdf(j, n, 0.5) >= level:
         j += 1
