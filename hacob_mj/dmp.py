@@ -58,8 +58,9 @@ def check_motor(m: np.ndarray, n_params: int = N_PARAMS) -> np.ndarray:
     return arr
 
 
-def _step_by_step(goal: np.ndarray, forcing: np.ndarray) -> np.ndarray:
-    """Integrate the transformation system (DESIGN.md section 3) for the 50 steps.
+def integrate(goal: np.ndarray, forcing: np.ndarray) -> np.ndarray:
+    """Integrate the transformation system (DESIGN.md section 3) for the 50 steps, from
+    y0 = 0 at rest, under any forcing term (scripts/dmp_variants.py drives it with others).
 
     ``goal`` (n, d), ``forcing`` (50, n, d): returns y (50, n, d).
     """
@@ -85,7 +86,7 @@ def _response_matrix() -> np.ndarray:
     for b in range(N_BFS):                                  # unit goal*w_b, zero goal
         forcing[:, 1 + b, 0] = PHASE * PSI_NORM[:, b]
     goal = np.array([[1.0]] + [[0.0]] * N_BFS)                # unit goal, no forcing
-    return _step_by_step(goal, forcing)[:, :, 0]
+    return integrate(goal, forcing)[:, :, 0]
 
 
 RESPONSE = _response_matrix()
@@ -123,7 +124,8 @@ def commands(m: np.ndarray, n_dmps: int = N_DMPS, clip: bool = True) -> np.ndarr
 
 
 def checked_commands(params: np.ndarray, n_dmps: int = N_DMPS, clip: bool = True) -> np.ndarray:
-    """``commands`` for a world that has already validated its motor parameters and
-    clipped them to [-1, 1] (shape (n, 3 n_dmps)): the same numbers without checking twice."""
-    traj = _rollout(params, n_dmps)
+    """``commands`` for a world that has already validated its motor parameters (shape
+    (n, 3 n_dmps), finite): the same numbers, the DMPs' own [-1, 1] clip included, without
+    checking twice."""
+    traj = _rollout(np.clip(params, -1.0, 1.0), n_dmps)
     return np.clip(traj, -1.0, 1.0) if clip else traj

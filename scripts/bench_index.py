@@ -24,6 +24,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from hacob_mj import envs  # noqa: E402
 from hacob_mj.agent.grouped_index import GroupedIndex  # noqa: E402
+from hacob_mj.agent.modules import discrete_outputs  # noqa: E402
 from hacob_mj.agent.nn_index import ExactIndex  # noqa: E402
 
 
@@ -35,15 +36,13 @@ def timed(index, queries) -> tuple[list, float]:
 
 def indexes(path: Path) -> None:
     spec = envs.spec("planar_tools_kinematic")
-    layout = spec.layout
-    gripper = sorted(layout.discrete_indices())
     outcomes = np.load(path)["s"].astype(float)
     rng = np.random.default_rng(1)
     for name, cols in (("hand module, 9 values", spec.spaces["hand"].slice), ("F-RGB, 15 values", slice(0, 15))):
         S = np.unique(outcomes[:, cols], axis=0)
         rng.shuffle(S)
         dim = S.shape[1]
-        discrete = [j for j, i in enumerate(range(dim)) if i in gripper]
+        discrete = list(discrete_outputs(spec, cols))
         lo, hi = spec.sensory_low[cols], spec.sensory_high[cols]
         uniform = lo + (hi - lo) * rng.random((300, dim))
         near = S[rng.integers(0, len(S), 300)] + rng.normal(0, 0.01, (300, dim))

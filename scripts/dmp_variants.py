@@ -23,15 +23,16 @@ A variant is (centres, widths, forcing). The centres are x values spaced evenly 
 - ``2d2ec8a-scaled``: that one with the forcing scaled, to tell its two changes apart.
 
 ``--early CONDITIONS`` runs learners instead: seeds 0..n-1 of each condition for 10 000
-iterations on the kinematic rules driven by each variant's DMP, and gives their mean
-'stick' and 'object' shares in the windows of docs/authors-data.md ("Early dynamics")
-beside the authors' exact curves where the package has them.
+iterations on the kinematic rules driven by each variant's DMP, each variant's trials
+compared with the authors' by ``hacob-mj fidelity`` (its files in ``--out/<variant>``),
+and prints their mean 'stick' and 'object' shares in its first three windows.
 """
 from __future__ import annotations
 
 import argparse
 import json
 import sys
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -39,9 +40,10 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from hacob_mj import dmp, envs  # noqa: E402
+from hacob_mj import dmp  # noqa: E402
 from hacob_mj.analysis.behaviour import OBJECT, STICK, behaviour  # noqa: E402
 from hacob_mj.analysis.exploration import exploration  # noqa: E402
+from hacob_mj.analysis.fidelity import fidelity  # noqa: E402
 from hacob_mj.analysis.published import FIG5_MEDIANS  # noqa: E402
 from hacob_mj.envs.kinematic import KinematicPlanarWorld, outcome, simulate  # noqa: E402
 from hacob_mj.experiment.trial import run_trial  # noqa: E402
@@ -78,27 +80,17 @@ VARIANTS = {
 
 
 def commands(m: np.ndarray, v: Variant) -> np.ndarray:
-    """The clipped per-step commands (n, 50, 4) of parameters ``m`` (n, 12) in [-1, 1],
-    integrated step by step as pydmps does (y0 = 0, dy0 = 0)."""
+    """The clipped per-step commands (n, 50, 4) of parameters ``m`` (n, 12) in [-1, 1]:
+    the world's own transformation system (``dmp.integrate``) under the variant's forcing."""
     c, h = v.basis()
+    psi = np.exp(-h * (dmp.PHASE[:, None] - c) ** 2)                  # (50, B)
     n = m.shape[0]
     w = dmp.WEIGHT_SCALE * m[:, : dmp.N_DMPS * dmp.N_BFS].reshape(n, dmp.N_DMPS, dmp.N_BFS)
     goal = m[:, dmp.N_DMPS * dmp.N_BFS:]
-    y = np.zeros_like(goal)
-    dy = np.zeros_like(goal)
-    out = np.empty((n, dmp.N_STEPS, dmp.N_DMPS))
-    x = 1.0
-    for t in range(dmp.N_STEPS):
-        x += -dmp.ALPHA_X * x * dmp.DT
-        psi = np.exp(-h * (x - c) ** 2)
-        f = x * (w @ psi) / psi.sum()
-        if v.scaled:
-            f = f * goal
-        ddy = dmp.ALPHA_Y * (dmp.BETA_Y * (goal - y) - dy) + f
-        dy = dy + ddy * dmp.DT
-        y = y + dy * dmp.DT
-        out[:, t] = y
-    return np.clip(out, -1.0, 1.0)
+    forcing = dmp.PHASE[:, None, None] * np.einsum("tb,ndb->tnd", psi, w) / psi.sum(axis=1)[:, None, None]
+    if v.scaled:
+        forcing = forcing * goal
+    return np.clip(dmp.integrate(goal, forcing), -1.0, 1.0).transpose(1, 0, 2)
 
 
 class VariantWorld(KinematicPlanarWorld):
@@ -109,67 +101,52 @@ class VariantWorld(KinematicPlanarWorld):
         self.variant = variant
 
     def _execute_batch(self, M: np.ndarray) -> np.ndarray:
-        rec = simulate(commands(np.clip(M, -1.0, 1.0), self.variant))
+        rec = simulate(commands(M, self.variant))        # M validated and clipped by execute_batch
         return outcome(rec["hand"], rec["gripper"], rec["magnets"], rec["ball"])
 
 
-WINDOWS = ((1000, 3000), (3000, 5000), (5000, 10000))
+WINDOWS = ((1000, 3000), (3000, 5000), (5000, 10000))     # fidelity's first three
 EARLY_ITERATIONS = 10_000
 
 
-def early(v: Variant, condition: str, seeds: int) -> dict:
-    """Mean 'stick' / 'object' % per window over ``seeds`` trials of ``condition``
-    (rows counted as the authors counted iterations, bootstrap included)."""
-    world = VariantWorld(v)
-    shares = []
-    for seed in range(seeds):
-        codes = behaviour(np.asarray(run_trial(world, condition, EARLY_ITERATIONS, seed).log.s), world.spec.behaviour)
-        shares.append([[100.0 * np.mean(codes[a:b] == k) for k in (STICK, OBJECT)] for a, b in WINDOWS])
-    shares = np.asarray(shares)
-    return {"mean": shares.mean(axis=0).tolist(),
-            "se": (shares.std(axis=0, ddof=1) / np.sqrt(seeds)).tolist() if seeds > 1 else None}
-
-
-def authors_windows(ref: dict, condition: str) -> list | None:
-    if f"{condition}/stick" not in ref:
-        return None
-    it = ref["iterations"]
-    return [[float(np.mean(ref[f"{condition}/{b}"][(it >= a) & (it < e)])) for b in ("stick", "object")]
-            for a, e in WINDOWS]
-
-
-def early_table(names, conditions, seeds: int) -> tuple[str, dict]:
-    ref = load_reference()
-    results, lines = {}, [f"Learners on the kinematic rules under each DMP, seeds 0-{seeds - 1}, "
-                          f"{EARLY_ITERATIONS} iterations: mean 'stick' / 'object' % (± standard error).", "",
-                          "| condition | DMP | " + " | ".join(f"{a // 1000}k-{b // 1000}k" for a, b in WINDOWS) + " |",
-                          "| --- | --- |" + " ---: |" * len(WINDOWS)]
+def early(names, conditions, seeds: int, out: Path) -> tuple[str, dict]:
+    """Seeds 0..seeds-1 of each condition under each variant, saved under
+    ``out/<variant>/<condition>/``, compared with the authors by ``hacob-mj fidelity``
+    (which also writes its fidelity.md, .json and figures into each variant's folder)."""
+    results = {}
+    for name in names:
+        world = VariantWorld(VARIANTS[name])
+        for c in conditions:
+            for seed in range(seeds):
+                run_trial(world, c, EARLY_ITERATIONS, seed).save(out / name / c / f"trial-{seed}.npz")
+        results[name] = fidelity(out / name)
+    lines = [f"Learners on the kinematic rules under each DMP, seeds 0-{seeds - 1}, "
+             f"{EARLY_ITERATIONS} iterations: mean 'stick' / 'object' % (± standard error).", "",
+             "| condition | DMP | " + " | ".join(f"{a // 1000}k-{b // 1000}k" for a, b in WINDOWS) + " |",
+             "| --- | --- |" + " ---: |" * len(WINDOWS)]
     for c in conditions:
-        theirs = authors_windows(ref, c)
-        if theirs is not None:
-            lines.append(f"| {c} | authors (exact curves) | "
-                         + " | ".join(f"{st:.1f} / {ob:.1f}" for st, ob in theirs) + " |")
+        rows = {name: {tuple(r["window"]): r for r in results[name][c]["behaviour"]} for name in names}
+        first = rows[names[0]]
+        if all(first[w]["authors"] for w in WINDOWS):
+            lines.append(f"| {c} | authors (exact curves) | " + " | ".join(
+                f"{first[w]['authors']['stick']:.1f} / {first[w]['authors']['object']:.1f}" for w in WINDOWS) + " |")
         for name in names:
-            r = results.setdefault(c, {})[name] = early(VARIANTS[name], c, seeds)
-            se = r["se"] or [[0.0, 0.0]] * len(WINDOWS)
             lines.append(f"| {c} | {name} | " + " | ".join(
-                f"{m[0]:.1f} ± {e[0]:.1f} / {m[1]:.1f} ± {e[1]:.1f}" for m, e in zip(r["mean"], se)) + " |")
-            print(lines[-1], flush=True)
+                f"{r['ours']['stick']:.1f} ± {r['sem']['stick']:.1f} / {r['ours']['object']:.1f} ± {r['sem']['object']:.1f}"
+                for r in (rows[name][w] for w in WINDOWS)) + " |")
     return "\n".join(lines) + "\n", results
 
 
 def measure(v: Variant, episodes: int, seed: int) -> dict:
     """Shares and per-block exploration of ``episodes`` random episodes (a multiple of BLOCK)."""
-    spec = envs.spec("planar_tools_kinematic")
+    world = VariantWorld(v)
+    spec = world.spec
     rng = np.random.default_rng(seed)
     counts = np.zeros(3, dtype=np.int64)
     blocks = []
     for _ in range(episodes // BLOCK):
-        s = []
-        for _ in range(BLOCK // CHUNK):
-            rec = simulate(commands(rng.uniform(-1.0, 1.0, (CHUNK, dmp.N_PARAMS)), v))
-            s.append(outcome(rec["hand"], rec["gripper"], rec["magnets"], rec["ball"]))
-        s = np.clip(np.concatenate(s), spec.sensory_low, spec.sensory_high)
+        s = np.concatenate([world.execute_batch(rng.uniform(-1.0, 1.0, (CHUNK, dmp.N_PARAMS)))
+                            for _ in range(BLOCK // CHUNK)])
         counts += np.bincount(behaviour(s, spec.behaviour), minlength=3)
         blocks.append(exploration(s, spec))
     n = int(counts.sum())
@@ -201,12 +178,13 @@ def main(argv=None) -> int:
         bad = [c for c in conditions if c not in CONDITIONS]
         if bad or not conditions or a.seeds < 1:
             ap.error(f"--early needs known conditions (got {bad or conditions}) and --seeds >= 1")
-        text, results = early_table(names, conditions, a.seeds)
-        print(text)
-        if a.out is not None:
-            a.out.mkdir(parents=True, exist_ok=True)
-            (a.out / "dmp_variants_early.md").write_text(text)
-            (a.out / "dmp_variants_early.json").write_text(json.dumps(results, indent=1))
+        with tempfile.TemporaryDirectory() as tmp:
+            out = a.out if a.out is not None else Path(tmp)
+            text, results = early(names, conditions, a.seeds, out)
+            print(text)
+            if a.out is not None:
+                (out / "dmp_variants_early.md").write_text(text)
+                (out / "dmp_variants_early.json").write_text(json.dumps(results, indent=1))
         return 0
     ref = load_reference()
     authors = {b: float(np.mean(ref[f"F-RmB/{b}"])) for b in ("stick", "object")}

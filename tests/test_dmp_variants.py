@@ -51,15 +51,16 @@ def test_the_variant_world_is_the_kinematic_world_under_the_design_dmp():
     assert not np.allclose(dv.VariantWorld(dv.VARIANTS["vendored-2d2ec8a"]).execute_batch(m), ours)
 
 
-def test_early_windows_of_a_short_run(monkeypatch):
-    monkeypatch.setattr(dv, "EARLY_ITERATIONS", 1200)
-    monkeypatch.setattr(dv, "WINDOWS", ((100, 700), (700, 1300), (100, 1300)))
-    r = dv.early(dv.VARIANTS["design"], "F-RmB", 2)
-    assert np.shape(r["mean"]) == (3, 2) and np.shape(r["se"]) == (3, 2)
-    assert 0 <= r["mean"][0][0] < 5           # random babbling: about 1 % 'stick'
+def test_early_windows_of_a_short_run(monkeypatch, tmp_path):
+    monkeypatch.setattr(dv, "EARLY_ITERATIONS", 3000)
     monkeypatch.setattr(dv, "WINDOWS", ((1000, 3000),))
-    ref = dv.load_reference()
-    assert dv.authors_windows(ref, "F-RmB")[0][0] == pytest.approx(0.86, abs=0.05)
-    assert dv.authors_windows(ref, "H-RMB") is None
+    text, results = dv.early(["design"], ["F-RmB", "H-RMB"], 2, tmp_path)
+    row = {tuple(r["window"]): r for r in results["design"]["F-RmB"]["behaviour"]}[(1000, 3000)]
+    assert results["design"]["F-RmB"]["trials"] == 2 and row["sem"]["stick"] >= 0
+    assert 0 <= row["ours"]["stick"] < 5           # random babbling: about 1 % 'stick'
+    assert row["authors"]["stick"] == pytest.approx(0.86, abs=0.05)
+    assert "| F-RmB | authors (exact curves) | 0.9 /" in text
+    assert "H-RMB | authors" not in text            # no exact curves of H-RMB in the package
+    assert (tmp_path / "design" / "fidelity.md").exists()
     with pytest.raises(SystemExit):
         dv.main(["--early", "nope"])

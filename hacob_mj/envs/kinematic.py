@@ -188,7 +188,7 @@ class KinematicPlanarWorld(World):
         self.clip_commands = bool(clip_commands)
 
     def _execute_batch(self, M: np.ndarray) -> np.ndarray:
-        rec = simulate(checked_commands(np.clip(M, -1.0, 1.0), clip=self.clip_commands))
+        rec = simulate(checked_commands(M, clip=self.clip_commands))
         return outcome(rec["hand"], rec["gripper"], rec["magnets"], rec["ball"])
 
     def simulate_trajectory(self, traj: np.ndarray) -> dict[str, np.ndarray]:

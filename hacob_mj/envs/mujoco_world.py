@@ -216,8 +216,7 @@ class MujocoToolWorld(World):
             self._running.release()
 
     def _execute_batch(self, M: np.ndarray) -> np.ndarray:
-        # M is validated by execute_batch: only the DMPs' own [-1, 1] clip, not a second check
-        traj = checked_commands(np.clip(M, -1.0, 1.0), self.n_dmps)          # (n, 50, d)
+        traj = checked_commands(M, self.n_dmps)          # (n, 50, d); M validated by execute_batch
         ctrl = np.ascontiguousarray(traj[:, :, self.command_of_actuator])       # (n, 50, nu)
         out = np.empty((M.shape[0], self.sensory_dim))
         with self._exclusive():
