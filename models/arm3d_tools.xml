@@ -25,6 +25,7 @@
   kv = A / h with armature A (1 per arm joint, 0.01 per finger) and light links, deadbeat
   welds (solref -1/h^2 -1/h), checked at load (hacob_mj/envs/deadbeat.py). The free bodies get explicit, isotropic inertias so that
   the rotation about a stick's own axis is not nearly massless.
+  The same speed flags and constraint switching as planar_tools.xml.
   No contacts (the reference has none; the arm may pass through the table) and no gravity:
   the rules say a released stick stays where it is and the ball stays where it is until a
   magnet catches it; with gravity and no contacts they would fall through the table.
@@ -33,7 +34,7 @@
   <compiler angle="radian" autolimits="true"/>
 
   <option timestep="0.013333333333333334" gravity="0 0 0" integrator="Euler">
-    <flag contact="disable" frictionloss="disable" gravity="disable" spring="disable" island="disable" warmstart="disable" sleep="enable"/>
+    <flag contact="disable" frictionloss="disable" gravity="disable" spring="disable" island="disable" warmstart="disable" damper="disable" eulerdamp="disable" refsafe="disable" sensor="disable" sleep="enable"/>
   </option>
 
   <custom>

@@ -33,7 +33,10 @@
   this file (hacob_mj/envs/deadbeat.py): change the timestep or an armature and the gains
   must follow, or loading fails naming the numbers needed. No warm start (the solve is one Newton step) and no
   island discovery (one island): both measured slightly faster.
-  No gravity, no contacts (contype = conaffinity = 0 and the contact flag off).
+  No gravity, no contacts (contype = conaffinity = 0 and the contact flag off). Dampers,
+  Euler damping, refsafe and sensors are off: the model has none, or none they act on
+  (welds with direct solref), so only the cost changes; and with no weld on, the rules
+  switch the constraint stage off (mujoco_rules.welds_only_constraints).
   Sleeping (flag sleep, and sleep="init" on the sticks and the ball): the sticks and the
   ball start asleep, a grasp wakes them, and they sleep again after 10 steps at rest, so
   their 9 dofs are skipped while nothing holds them. A free stick has exactly zero
@@ -44,7 +47,7 @@
   <compiler angle="radian" autolimits="true"/>
 
   <option timestep="0.013333333333333334" gravity="0 0 0" integrator="Euler">
-    <flag contact="disable" frictionloss="disable" gravity="disable" spring="disable" island="disable" warmstart="disable" sleep="enable"/>
+    <flag contact="disable" frictionloss="disable" gravity="disable" spring="disable" island="disable" warmstart="disable" damper="disable" eulerdamp="disable" refsafe="disable" sensor="disable" sleep="enable"/>
   </option>
 
   <custom>

@@ -105,23 +105,60 @@ def moved_sticks(S):
     return np.stack([np.abs(S[:, i] - rest) > rule.tolerance for i, rest in rule.stick], axis=1)
 
 
-def test_sleeping_sticks_and_ball_change_no_bit(worlds, searched):
-    # the MJCF starts the sticks and the ball asleep (body sleep="init", flag sleep): their
-    # dofs are skipped until a grasp wakes them. A free stick has exactly zero velocity
-    # (the rules zero it on release), so sleeping may change only the cost: the same
-    # episodes with sleeping switched off must give the same bits
+SPEED_FLAGS = ('damper="disable" eulerdamp="disable" refsafe="disable" sensor="disable" ')
+
+
+def world_without(setting: str, tmp_path):
+    """The planar MuJoCo world with one of its speed settings undone (the same physics)."""
+    import mujoco
+    from hacob_mj.envs.planar_mujoco import MujocoPlanarWorld
+    from hacob_mj.paths import model_path
+    if setting == "speed flags":
+        text = model_path("planar_tools.xml").read_text()
+        assert SPEED_FLAGS in text
+        (tmp_path / "planar_tools.xml").write_text(text.replace(SPEED_FLAGS, ""))
+        return MujocoPlanarWorld(xml_path=tmp_path / "planar_tools.xml")
+    world = envs.load("planar_tools")
+    if setting == "sleeping":
+        world.model.opt.enableflags &= ~int(mujoco.mjtEnableBit.mjENBL_SLEEP)
+    else:
+        assert world.rules.switch_constraints          # the welds are its only constraints
+        world.rules.switch_constraints = False
+    world.reset()
+    return world
+
+
+@pytest.mark.parametrize("setting", ["sleeping", "constraints off while no weld is on", "speed flags"])
+def test_the_speed_settings_change_no_bit(worlds, searched, setting, tmp_path):
+    # each setting may change only the cost of a step: the same episodes with it undone
+    # must give the same bits. Sleeping (body sleep="init", flag sleep): the sticks and the
+    # ball's dofs are skipped until a grasp wakes them; a free stick has exactly zero
+    # velocity (the rules zero it on release). The constraint stage is off while no weld
+    # is on (nothing else can constrain this model). The MJCF disables dampers, Euler
+    # damping, refsafe and sensors, of which it has none or does not use
     import mujoco
     mj = worlds[0]
     mj.reset()
     assert mj.data.ntree_awake == 1                  # only the arm is awake at rest
+    assert mj.model.opt.disableflags & int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT)
     M = np.concatenate([*searched, np.random.default_rng(4).uniform(-1, 1, (100, 12))])
-    asleep = mj.execute_batch(M)
-    awake = envs.load("planar_tools")
-    awake.model.opt.enableflags &= ~int(mujoco.mjtEnableBit.mjENBL_SLEEP)
-    awake.reset()
-    assert awake.data.ntree_awake == 4
-    assert (moved_sticks(asleep).any(axis=1)).sum() >= 100   # the grasps woke the sticks
-    assert awake.execute_batch(M).tobytes() == asleep.tobytes()
+    fast = mj.execute_batch(M)
+    assert (moved_sticks(fast).any(axis=1)).sum() >= 100   # the grasps woke the sticks, welds on
+    slow = world_without(setting, tmp_path)
+    if setting == "sleeping":
+        assert slow.data.ntree_awake == 4
+    assert slow.execute_batch(M).tobytes() == fast.tobytes()
+
+
+def test_quiet_steps_run_natively_with_the_bits_of_the_step_by_step_loop(worlds, searched):
+    # execute runs the control steps where no rule can act in mujoco.rollout calls;
+    # run_episode (on_step: every step under the rules) calls mj_step once per step
+    mj = worlds[0]
+    M = np.concatenate([searched[0][:40], searched[1][:40], np.random.default_rng(5).uniform(-1, 1, (40, 12))])
+    fast = mj.execute_batch(M)
+    assert (moved_sticks(fast).any(axis=1)).sum() >= 60
+    stepwise = np.array([mj.run_episode(m)["outcome"] for m in M])
+    assert stepwise.tobytes() == fast.tobytes()
 
 
 def test_a_stick_sleeps_only_while_free_and_wakes_at_each_grasp():

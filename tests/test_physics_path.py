@@ -3,7 +3,10 @@
 Three checks on the real episode path (``execute``): with the servos' gains zeroed the
 hand never leaves its rest pose; the welds are switched on in ``data.eq_active`` at the
 steps where DESIGN.md's rules fire (as the kinematic model finds them); and nothing but
-``mj_step`` ever changes the arm's joint positions.
+``mj_step`` ever changes the arm's joint positions. The world runs its quiet stretches
+of control steps in ``mujoco.rollout`` calls; here a stand-in runs the same steps as one
+recorded ``mj_step`` call each (tests/test_fidelity.py checks that the native calls give
+the same bits).
 """
 import mujoco
 import numpy as np
@@ -62,6 +65,21 @@ class StepRecorder:
         self.calls.append((before, data.qpos.copy()))
 
 
+class SteppedRollout:
+    """Stands in for the world's ``mujoco.rollout``: the same control steps from the same
+    state, one ``mujoco.mj_step(substeps)`` call each (which the StepRecorder sees)."""
+
+    def __init__(self, world):
+        self.world, self.rollout_ = world, self
+
+    def rollout(self, models, datas, nstep, control_spec, state0, warmstart0, control, state, sensordata, chunk):
+        (model,), (data,), nsub = models, datas, self.world.substeps
+        mujoco.mj_setState(model, data, state0[0], mujoco.mjtState.mjSTATE_FULLPHYSICS)
+        for s in range(0, nstep, nsub):
+            data.ctrl[:] = control[0, s]
+            mujoco.mj_step(model, data, nsub)
+
+
 def joint_qpos(model, root: str) -> list[int]:
     """qpos addresses of the joints of body ``root`` and of its descendants."""
     bodies = {mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, root)}
@@ -94,6 +112,7 @@ def test_welds_switch_on_at_the_rule_steps_and_the_arm_moves_only_by_physics(mon
     others = [i for i in range(model.nq) if i not in arm]
     recorder = StepRecorder(world)
     monkeypatch.setattr(mujoco, "mj_step", recorder)
+    monkeypatch.setattr(world, "_rollout", SteppedRollout(world))
     checked, sticks_used = 0, set()
     for m in ball_episodes:
         grasp, caught = kinematic_events(kinematic, world, m)

@@ -25,7 +25,12 @@ stick and stopping a released one are methods a subclass may override (the plana
 versions rotate about z and translate; a 3-D world with free joints overrides them).
 
 A weld is switched on holding the bodies as they are, and MuJoCo keeps that relative pose
-in the *model* (``eq_data``): per-episode state in the MjModel. So one MjModel serves one
+in the *model* (``eq_data``): per-episode state in the MjModel. So is one option: when the
+welds are the model's only possible constraints (no joint or tendon limits, contacts,
+friction loss, flexes or other equalities: ``welds_only_constraints``), the constraint
+stage is switched off (``mjDSBL_CONSTRAINT``) while no weld is on. It then has nothing to
+solve, and skipping it changes no bit (tests/test_fidelity.py) but saves about 5 % of a
+physics step. So one MjModel serves one
 simulation: rules built on a model that already has rules on another MjData (a
 ``physics.copy(share_model=True)``, say) are refused; give each simulation its own model.
 """
@@ -100,6 +105,21 @@ def _id(model, objtype, name: str, what: str) -> int:
     return i
 
 
+_CONSTRAINT = int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT)
+
+
+def welds_only_constraints(model: mujoco.MjModel, welds) -> bool:
+    """True if, with the equalities ``welds`` off, the model can have no constraint at all."""
+    flags = model.opt.disableflags
+    off = lambda bit: bool(flags & int(bit))
+    D = mujoco.mjtDisableBit
+    contacts = not off(D.mjDSBL_CONTACT) and bool((model.geom_contype | model.geom_conaffinity).any())
+    friction = not off(D.mjDSBL_FRICTIONLOSS) and bool(model.dof_frictionloss.any() or model.tendon_frictionloss.any())
+    limits = not off(D.mjDSBL_LIMIT) and bool(model.jnt_limited.any() or model.tendon_limited.any())
+    others = sorted(int(w) for w in welds) != list(range(model.neq))
+    return not (contacts or friction or limits or others or model.nflex)
+
+
 def body_dofs(model, body: int) -> np.ndarray:
     """Indices in qvel of the dofs of the joints of ``body`` (not of its children)."""
     start, num = int(model.body_dofadr[body]), int(model.body_dofnum[body])
@@ -136,6 +156,10 @@ class ToolRules:
         # activation rewrites the welds' eq_data (the relative pose to hold); reset puts
         # back what the MJCF declared
         self._eq_data0 = model.eq_data[self.welds].copy()
+        # the constraint stage: off while no weld is on, if nothing else can constrain
+        # (set switch_constraints False before a reset to keep it on: same bits, slower)
+        self._flags = int(model.opt.disableflags)
+        self.switch_constraints = welds_only_constraints(model, self.welds)
         self._grasp_r = config.grasp_radius
         self._magnet_r = config.magnet_radius
         self._n = n
@@ -164,6 +188,7 @@ class ToolRules:
         nothing held, ball free."""
         self.data.eq_active[self.welds] = 0
         self.model.eq_data[self.welds] = self._eq_data0
+        self._constraints(False)
         self.gripper_state = 0.0
         self.closing = False
         self.held = [False] * self._n
@@ -230,6 +255,8 @@ class ToolRules:
         self.data.eq_active[self.grasp_weld[i]] = 0
         self.held[i] = False
         self.n_held -= 1
+        if not (self.n_held or self.caught_by >= 0):
+            self._constraints(False)
         self.stop_stick(i)
         mujoco.mj_forward(self.model, self.data)
 
@@ -271,6 +298,12 @@ class ToolRules:
         """Weld on, holding the two bodies in their current relative pose."""
         set_weld_to_current_pose(self.model, self.data, eq)
         self.data.eq_active[eq] = 1
+        self._constraints(True)
+
+    def _constraints(self, on: bool) -> None:
+        """The constraint stage on (a weld is on) or off (none is; if ``switch_constraints``)."""
+        off = not on and self.switch_constraints
+        self.model.opt.disableflags = self._flags | _CONSTRAINT if off else self._flags
 
 
 def set_weld_to_current_pose(model, data, eq: int) -> None:

@@ -8,7 +8,8 @@ catch. The outcome is written in the order of the spec's ``OutcomeLayout``: each
 is read from the simulation (``hand_x``: the gripper site, ``stickN_y``: stick N's magnet
 site, ``ball_z``: the ball body, ``gripper``: the rules' gripper state) at the sample
 steps and at the end; a subclass fills what is computed from them (``_finish_batch``: box
-and distance).
+and distance). The stretches of control steps in which no rule can act run natively, in
+one ``mujoco.rollout`` call each (``_episode``), with the bits of the step-by-step loop.
 
 ``run_episode(m, on_step)`` runs the same loop with per-step records, for rendering and
 inspection; its ``outcome`` is filled by the same ``_sample``/``_final`` code as
@@ -21,6 +22,7 @@ import threading
 from pathlib import Path
 
 import mujoco
+import mujoco.rollout
 import numpy as np
 
 from ..dmp import N_STEPS, check_motor, checked_commands, commands as dmp_commands
@@ -31,6 +33,8 @@ from .mujoco_rules import RuleConfig, ToolRules
 from .spec import WorldSpec
 
 SUBSTEPS_NUMERIC = "hacob_substeps"
+_FULLPHYSICS = mujoco.mjtState.mjSTATE_FULLPHYSICS.value
+_CTRL = mujoco.mjtState.mjSTATE_CTRL.value
 
 
 def substeps_of(model: mujoco.MjModel) -> int:
@@ -95,6 +99,12 @@ class MujocoToolWorld(World):
         self.reset()
         check_model(self.model, self.data, self.rules, str(self.xml_path))
         self._running = threading.Lock()     # one episode at a time: the world is one simulation
+        # rollout of quiet stretches on this very MjData (no thread pool): its scratch arrays
+        self._rollout = mujoco.rollout.Rollout(nthread=0)
+        self._models, self._datas = [self.model], [self.data]
+        nstate = mujoco.mj_stateSize(self.model, _FULLPHYSICS)
+        self._state0 = np.empty((1, nstate))
+        self._warnings = self.data.warning.number            # a live view of the counts
         self.command_of_actuator = actuator_map(self.model, commands)
         self.n_dmps = int(max(commands.values())) + 1
         if spec.motor_dim != 3 * self.n_dmps:
@@ -161,48 +171,68 @@ class MujocoToolWorld(World):
         """Run one episode (ctrl_traj: (50, nu) actuator commands) and write its unclipped
         outcome values (all but ``_finish_batch``'s) into ``out``.
 
-        A quiet step (nothing held, not closing, not sampled, no ``on_step``) needs neither
-        the rules nor the positions: its commands go in and the physics runs, and the
-        rules learn the gripper state it left (``ToolRules.idle``) before the next step
-        that needs them. Only Python around ``mj_step`` is saved; the calls are the same."""
+        A step *needs the rules* if it is sampled, closes the gripper (a grasp may happen)
+        or has ``on_step``; while a stick is held every step does. The steps from one that
+        needs them to the next run in one ``mujoco.rollout`` call (``_advance``): with
+        nothing held, no rule can act before that step's physics (``before_physics`` would
+        only note the gripper state, which ``idle`` and ``before_physics`` do after it),
+        so the same ``mj_step`` calls run on the same state, natively instead of one Python
+        call per control step; the bits are those of the step-by-step loop."""
         model, data, rules = self.model, self.data, self.rules
         mujoco.mj_resetData(model, data)
         rules.reset()
-        ctrl = data.ctrl
-        nsub = self.substeps
-        step, kinematics = mujoco.mj_step, mujoco.mj_kinematics
-        before, after = rules.before_physics, rules.after_physics
+        kinematics, before, after = mujoco.mj_kinematics, rules.before_physics, rules.after_physics
         samples = self.sample_steps
         # each step's gripper state by the rules' own test (open: command >= 0)
         opened = (ctrl_traj[:, rules.gripper_act] >= 0.0).tolist()
-        quiet = [on_step is None and t not in samples and not (t and opened[t - 1] and not opened[t])
-                 for t in range(N_STEPS)]
-        pending = False
+        needs = [True] * N_STEPS if on_step is not None else [
+            t in samples or (t > 0 and opened[t - 1] and not opened[t]) for t in range(N_STEPS)]
+        controls = np.repeat(ctrl_traj, self.substeps, axis=0)      # one row per physics step
         k = 0
-        for t in range(N_STEPS):
-            ctrl[:] = ctrl_traj[t]
-            if quiet[t] and not rules.n_held:
-                step(model, data, nsub)
-                pending = True
-                continue
-            if pending:
-                rules.idle(1.0 if opened[t - 1] else -1.0)
-                pending = False
-            before()
-            step(model, data, nsub)
-            # positions are needed only by the rules (a closing step, a held stick), at
-            # a sample step and for on_step; elsewhere the hand's move can go unread
-            sample = t == samples[k]
-            if rules.closing or rules.n_held or sample or on_step is not None:
-                kinematics(model, data)
-                after()
+        t = 0
+        while t < N_STEPS:
+            if rules.n_held:                  # every step under the rules
+                u = t
+                data.ctrl[:] = ctrl_traj[t]
+                before()
+                mujoco.mj_step(model, data, self.substeps)
+                if not (rules.closing or rules.n_held or needs[t]):
+                    t += 1
+                    continue                  # just released, nothing to look at
+            else:                             # quiet steps t..u-1, then step u, natively
+                u = needs.index(True, t)
+                self._advance(controls, t, u, episode)
+                if u:
+                    rules.idle(1.0 if opened[u - 1] else -1.0)
+                before()                      # nothing held: it only notes step u's gripper state
+            kinematics(model, data)
+            after()
             if on_step is not None:
-                on_step(t)
-            if sample:
+                on_step(u)
+            if u == samples[k]:
                 self._sample(k, out)
                 k += 1
+            t = u + 1
         self._final(out)
         check_warnings(data, episode)
+
+    def _advance(self, controls: np.ndarray, t: int, u: int, episode: int) -> None:
+        """Control steps t..u (inclusive) from the current state: one ``mj_step`` call for
+        one step, else one ``mujoco.rollout`` call (which clears MuJoCo's warning counts
+        first, so they are checked before and after it)."""
+        nsub = self.substeps
+        if u == t:
+            self.data.ctrl[:] = controls[t * nsub]
+            mujoco.mj_step(self.model, self.data, nsub)
+            return
+        if self._warnings.any():
+            check_warnings(self.data, episode)
+        mujoco.mj_getState(self.model, self.data, self._state0[0], _FULLPHYSICS)
+        n = (u + 1 - t) * nsub
+        self._rollout.rollout_.rollout(self._models, self._datas, n, _CTRL, self._state0, None,
+                                       controls[None, t * nsub:(u + 1) * nsub], None, None, None)
+        if self._warnings.any():
+            check_warnings(self.data, episode)
 
     @contextlib.contextmanager
     def _exclusive(self):
