@@ -70,3 +70,25 @@ def test_goals_are_uniform_in_the_bounds():
 def test_zero_extent_space_is_refused():
     with pytest.raises(ValueError, match="zero extent"):
         InterestModel([1.0], [1.0])
+
+
+@pytest.mark.parametrize("dim", [2, 15])
+def test_deferred_scoring_gives_the_online_interests_bit_for_bit(dim):
+    # the same goals scored online and late (prefix_knn over all goals stored before
+    # each), the window rule of the first k goals included; a read in the middle catches up
+    low, high = -np.ones(dim), np.ones(dim)
+    online, late = InterestModel(low, high), InterestModel(low, high)
+    late.defer()
+    rng = np.random.default_rng(dim)
+    after = [online.interest]
+    for t in range(900):
+        goal, reached = online.sample(rng), rng.uniform(-1, 1, dim)
+        online.update(goal, reached)
+        assert late.update(goal, reached)[1] is None       # not known yet
+        after.append(online.interest)
+        if t == 400:
+            assert late.interest == online.interest and not late._pending
+    assert late.trajectory().tobytes() == np.array(after).tobytes()
+    assert late.interest == online.interest and late.competences.tobytes() == online.competences.tobytes()
+    with pytest.raises(RuntimeError, match="defer"):
+        online.trajectory()

@@ -115,3 +115,32 @@ def test_cli_trial(tmp_path, capsys):
     rc = cli(["trial", "--env", KIN, "--condition", "H-P-AMB", "--iterations", "3",
               "--out", str(tmp_path / "x.npz"), "--set", "k=zero", "--no-progress"])
     assert rc == 2 and "'k' must be an integer" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("condition, defers", [("F-RGB", True), ("F-RGB-all", True), ("H-RMB", True),
+                                               ("F-RmB", True), ("H-P-AMB", False), ("H-GR-AMB", False),
+                                               ("H-P-AMB-CTC", False), ("H-SM-AMB", False)])
+def test_interests_no_rule_reads_are_scored_late_with_the_same_bytes(condition, defers, monkeypatch, tmp_path):
+    # random model babbling and tool choice by competence read no interest: such a learner
+    # scores its goals at the end of the trial (prefix_knn), and the file is the same
+    from hacob_mj.agent.architecture import Learner
+    from hacob_mj.agent.conditions import make_condition as mk
+    assert Learner(envs.spec(KIN), mk(condition)).defers_interest is defers
+    late = hacob_mj.run_trial(KIN, condition, 400, 3).save(tmp_path / "late.npz")
+    monkeypatch.setattr(Learner, "_reads_interest", lambda self: True)
+    assert Learner(envs.spec(KIN), mk(condition)).defers_interest is False
+    online = hacob_mj.run_trial(KIN, condition, 400, 3).save(tmp_path / "online.npz")
+    assert late.read_bytes() == online.read_bytes()
+    if condition in ("F-RGB", "H-RMB"):
+        assert (L.load(late).interests[-1] > 0).all()           # the interests did move
+
+
+def test_a_rule_registered_without_a_promise_is_taken_to_read_interests(monkeypatch):
+    from hacob_mj.agent import strategies
+    from hacob_mj.agent.architecture import Learner
+    from hacob_mj.agent.conditions import Condition
+    from hacob_mj.agent.strategies import registry
+    monkeypatch.setitem(registry._RULES, "model_babbling", dict(registry._RULES["model_babbling"]))
+    strategies.register("model_babbling", "test-uniform", strategies.babbling.uniform)
+    cond = Condition("H-test", model_babbling="test-uniform")
+    assert Learner(envs.spec(KIN), cond).defers_interest is False

@@ -58,6 +58,23 @@ class Learner:
         self._link()
         self.numbers = np.array([mod.number for mod in self.modules], dtype=np.int16)
         self._all = tuple(range(len(self.modules)))
+        # with no rule reading them, the interests are computed late, many goals at a
+        # time (the same numbers, ``interest_log``)
+        self.defers_interest = not self._reads_interest() and all(
+            hasattr(mod.interest, "defer") for mod in self.modules)
+        self._scored: list[int] = []      # deferred: per learn(), the module that scored a goal
+        if self.defers_interest:
+            for mod in self.modules:
+                mod.interest.defer()
+
+    def _reads_interest(self) -> bool:
+        """Whether a rule that runs may read module interests: the model babbling (with
+        several modules and goals) or the tool choice (if a module has several children)."""
+        c = self.condition
+        babbling = len(self.modules) > 1 and not c.motor_babbling
+        tools = any(len(mod.children) > 1 for mod in self.modules)
+        return ((babbling and strategies.get("model_babbling", c.model_babbling).reads_interest)
+                or (tools and strategies.get("tool_choice", c.tool_choice).reads_interest))
 
     def _link(self) -> None:
         mods = self.modules
@@ -108,6 +125,17 @@ class Learner:
 
     def interests(self) -> np.ndarray:
         return np.array([mod.interest.interest for mod in self.modules])
+
+    def interest_log(self) -> np.ndarray:
+        """(learn calls, n_modules): every module's interest after each ``learn``, as
+        ``interests()`` read then would have given it; only when ``defers_interest``."""
+        if not self.defers_interest:
+            raise RuntimeError("interest_log is kept only by a learner that defers its interests")
+        scored = np.array(self._scored, dtype=np.intp)
+        out = np.empty((len(scored), self.n_modules))
+        for j, mod in enumerate(self.modules):
+            out[:, j] = mod.interest.trajectory()[np.cumsum(scored == j)]
+        return out
 
     # -- one iteration -----------------------------------------------------------------------
 
@@ -169,3 +197,5 @@ class Learner:
         if plan.goal is not None:
             mod = self.modules[plan.babbling]
             mod.interest.update(plan.goal, s[mod.out_slice])
+        if self.defers_interest:
+            self._scored.append(plan.babbling if plan.goal is not None else -1)

@@ -15,6 +15,7 @@ import math
 import numpy as np
 
 from .nn_index import ExactIndex
+from .prefix_knn import prefix_knn
 
 
 class GoalSpace:
@@ -58,14 +59,48 @@ class GoalSpace:
 
 class InterestModel(GoalSpace):
     """Local progress (DESIGN.md 5): the interest of a goal is |c - mean c of the k stored
-    goals nearest to it|; the module interest moves towards it at rate 1 / rate."""
+    goals nearest to it|; the module interest moves towards it at rate 1 / rate.
+
+    ``defer()``: when no rule reads the interest until the end (``Learner.defers_interest``),
+    goals are stored as they are scored and their interests computed at the next read of
+    ``interest`` or ``trajectory()``, many at a time (``prefix_knn``: the same numbers)."""
 
     def __init__(self, low, high, k: int = 20, window: int = 200, rate: int = 200,
                  floor: float = 0.1):
         super().__init__(low, high, floor)
         self.k, self.window, self.rate = int(k), int(window), int(rate)
-        self.interest = 0.0
+        self._interest = 0.0
         self._goals = ExactIndex(self.dim)
+        self._deferred = False
+        self._pending: list[int] = []              # stored goals scored, interest not yet
+        self._trajectory: list[float] | None = None
+
+    @property
+    def interest(self) -> float:
+        if self._pending:
+            self._catch_up()
+        return self._interest
+
+    @interest.setter
+    def interest(self, value: float) -> None:
+        if self._pending:
+            self._catch_up()
+        self._interest = float(value)
+
+    def defer(self) -> None:
+        """Score goals lazily from now on, and keep the module interest after each update
+        (``trajectory``)."""
+        self._deferred = True
+        if self._trajectory is None:
+            self._trajectory = [self.interest]
+
+    def trajectory(self) -> np.ndarray:
+        """The module interest when ``defer`` was called, then after each update since."""
+        if self._trajectory is None:
+            raise RuntimeError("the interest trajectory is kept only after defer()")
+        if self._pending:
+            self._catch_up()
+        return np.array(self._trajectory)
 
     def expected(self, goal) -> float:
         """Mean competence of the k stored goals nearest to ``goal``; with k or fewer
@@ -73,19 +108,39 @@ class InterestModel(GoalSpace):
         n = len(self)
         if n > self.k:
             return float(np.mean(self._c[self._goals.knn(goal, self.k)]))
+        return self._expected_few(n)
+
+    def _expected_few(self, n: int) -> float:
         if n == 0:
             return 0.0
         return float(np.mean(self._c[max(0, n - self.window): n]))
 
-    def update(self, goal, reached) -> tuple[float, float]:
+    def update(self, goal, reached) -> tuple[float, float | None]:
         """Score a goal: returns (competence, interest of the goal); updates the module
-        interest, then stores the goal."""
+        interest, then stores the goal. Deferred, the goal's interest is not known yet
+        (None)."""
         goal = np.asarray(goal, dtype=float)
         c = self.competence(goal, reached)
+        if self._deferred:
+            self._pending.append(len(self))
+            self.add(goal, c)
+            return c, None
         i = abs(c - self.expected(goal))
-        self.interest += (i - self.interest) / self.rate
+        self._interest += (i - self._interest) / self.rate
         self.add(goal, c)
         return c, i
+
+    def _catch_up(self) -> None:
+        """The pending updates, in order: each goal against the goals stored before it."""
+        pending, self._pending = self._pending, []
+        many = [j for j in pending if j > self.k]
+        near = iter(prefix_knn(self._goals.points, many, self.k))
+        interest, c = self._interest, self._c
+        for j in pending:
+            expected = float(np.mean(c[next(near)])) if j > self.k else self._expected_few(j)
+            interest += (abs(float(c[j]) - expected) - interest) / self.rate
+            self._trajectory.append(interest)
+        self._interest = interest
 
     def add(self, goal, c: float) -> None:
         """Store a scored goal (without touching the module interest)."""

@@ -3,6 +3,8 @@
 Each sensorimotor model is filled with N random-motor episodes of the kinematic world (as
 after N iterations in which every module learned) and each interest model with its share
 of N scored goals; then iterations are timed without the world's episode (plan + learn).
+A learner that scores its goals late (``Learner.defers_interest``: F-RGB) does so once
+the iterations are timed; that time is shared out over them, so the mean includes it.
 """
 from __future__ import annotations
 
@@ -39,7 +41,8 @@ def filled_learner(condition: str, M: np.ndarray, S: np.ndarray, rng: np.random.
 
 
 def time_iterations(learner, world, rng, iterations: int) -> np.ndarray:
-    """Seconds of plan + learn for each of ``iterations`` iterations (episode excluded)."""
+    """Seconds of plan + learn for each of ``iterations`` iterations (episode excluded),
+    the deferred scoring of their goals shared out over them."""
     out = np.empty(iterations)
     for i in range(iterations):
         t0 = time.perf_counter()
@@ -49,7 +52,9 @@ def time_iterations(learner, world, rng, iterations: int) -> np.ndarray:
         t2 = time.perf_counter()
         learner.learn(plan, plan.m, s)
         out[i] = (t1 - t0) + (time.perf_counter() - t2)
-    return out
+    t0 = time.perf_counter()
+    learner.interests()                   # a deferring learner scores its goals now
+    return out + (time.perf_counter() - t0) / iterations
 
 
 def run(args) -> dict:

@@ -97,7 +97,8 @@ def run_trial(env, condition, iterations: int, seed: int, overrides: dict | None
             M[t] = plan.m
             S[t] = s
             babbling[t] = -1 if plan.babbling < 0 else numbers[plan.babbling]
-            interests[t] = learner.interests()
+            if not learner.defers_interest:
+                interests[t] = learner.interests()
             for _, goal, chosen in plan.tools:
                 tool_it.append(t)
                 tool_goal.append(goal)
@@ -109,6 +110,8 @@ def run_trial(env, condition, iterations: int, seed: int, overrides: dict | None
     finally:
         if bar is not None:
             bar.close()
+    if learner.defers_interest:
+        interests = learner.interest_log()          # scored now, the same numbers
     wall = time.perf_counter() - start
 
     goal_dim = _tool_goal_dim(spec)

@@ -53,7 +53,7 @@ def softmax(temperature: float = SOFTMAX_TEMPERATURE):
     return factory
 
 
-register("model_babbling", "random", uniform, "random model babbling")
+register("model_babbling", "random", uniform, "random model babbling", reads_interest=False)
 register("model_babbling", "proportional", proportional, "proportional model babbling")
 register("model_babbling", "greedy", greedy, "greedy model babbling")
 register("model_babbling", "softmax", softmax(), f"softmax model babbling (T {SOFTMAX_TEMPERATURE})")

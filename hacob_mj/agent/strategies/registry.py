@@ -62,6 +62,9 @@ class Strategy:
     name: str
     factory: Callable
     summary: str                           # a few words for `hacob-mj list`
+    # whether the rule looks at module interests (model babbling, tool choice): a learner
+    # none of whose rules do scores its goals late (``Learner.defers_interest``)
+    reads_interest: bool = True
 
 
 #: the kinds, each the name of the Condition field that chooses it, and its interface
@@ -80,10 +83,13 @@ def _origin(factory) -> tuple[str, str]:
     return getattr(factory, "__module__", ""), getattr(factory, "__qualname__", repr(factory))
 
 
-def register(kind: str, name: str, factory: Callable, summary: str = "") -> Callable:
+def register(kind: str, name: str, factory: Callable, summary: str = "",
+             reads_interest: bool = True) -> Callable:
     """Register ``factory`` as the rule ``name`` of ``kind`` and return it. Registering the
     same factory again (a module or a notebook cell run twice) replaces it; another factory
-    under a taken name is an error, so no import can change a condition silently."""
+    under a taken name is an error, so no import can change a condition silently.
+    ``reads_interest=False`` promises that the rule never reads a module's interest (only
+    the learner's speed depends on it: its interests are then computed late)."""
     rules = _kind(kind)
     if not isinstance(name, str) or not name or name != name.strip():
         raise ValueError(f"a {kind} name must be a non-empty string without outer spaces; got {name!r}")
@@ -93,7 +99,7 @@ def register(kind: str, name: str, factory: Callable, summary: str = "") -> Call
     if old is not None and _origin(old.factory) != _origin(factory):
         where = ".".join(_origin(old.factory))
         raise ValueError(f"{kind} {name!r} is already registered (by {where}); choose another name")
-    rules[name] = Strategy(kind, name, factory, summary or name)
+    rules[name] = Strategy(kind, name, factory, summary or name, bool(reads_interest))
     return factory
 
 

@@ -64,6 +64,6 @@ def greedy_by_interest(condition):
     return rule
 
 
-register("tool_choice", "competence", ByCompetence, "tool choice by competence")
+register("tool_choice", "competence", ByCompetence, "tool choice by competence", reads_interest=False)
 register("tool_choice", "curiosity", by_curiosity, "tool choice by curiosity")
 register("tool_choice", "interest_greedy", greedy_by_interest, "greedy tool choice by interest")
