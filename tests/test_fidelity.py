@@ -105,7 +105,7 @@ def moved_sticks(S):
     return np.stack([np.abs(S[:, i] - rest) > rule.tolerance for i, rest in rule.stick], axis=1)
 
 
-SPEED_FLAGS = ('damper="disable" eulerdamp="disable" refsafe="disable" sensor="disable" ')
+SPEED_FLAGS = 'damper="disable" eulerdamp="disable" refsafe="disable" sensor="disable" '
 
 
 def world_without(setting: str, tmp_path):
@@ -159,6 +159,23 @@ def test_quiet_steps_run_natively_with_the_bits_of_the_step_by_step_loop(worlds,
     assert (moved_sticks(fast).any(axis=1)).sum() >= 60
     stepwise = np.array([mj.run_episode(m)["outcome"] for m in M])
     assert stepwise.tobytes() == fast.tobytes()
+
+
+def test_a_caught_ball_follows_its_stick_grasped_again_after_a_native_stretch():
+    # catch the ball with stick 1, let go (the magnet weld stays on through the quiet
+    # steps that follow, which run natively), grasp the stick again and carry it: the
+    # ball goes with it, and the learner's path gives the bits of the step-by-step loop
+    from test_kinematic_rules import CLOSED, OPEN, catch_trajectory
+    cmd = catch_trajectory(0.05)
+    q_hit = cmd[30, :3].copy()
+    q_away = q_hit + np.array([0.15, -0.1, 0.1])
+    cmd[32:38, 3], cmd[38:, 3], cmd[42:, :3] = OPEN, CLOSED, q_away
+    mj = envs.load("planar_tools")
+    rec = mj.run_commands(cmd)
+    assert rec["caught_by"][30] == 0 and not rec["held"][32:38].any() and rec["held"][38:, 0].all()
+    np.testing.assert_allclose(rec["ball"][-1], rec["magnets"][-1, 0], atol=1e-3)    # on the magnet ...
+    assert np.linalg.norm(rec["ball"][-1] - rec["ball"][35]) > 0.1                 # ... carried off
+    assert mj.execute_commands(cmd).tobytes() == rec["outcome"].tobytes()
 
 
 def test_a_stick_sleeps_only_while_free_and_wakes_at_each_grasp():

@@ -3,10 +3,10 @@
 Three checks on the real episode path (``execute``): with the servos' gains zeroed the
 hand never leaves its rest pose; the welds are switched on in ``data.eq_active`` at the
 steps where DESIGN.md's rules fire (as the kinematic model finds them); and nothing but
-``mj_step`` ever changes the arm's joint positions. The world runs its quiet stretches
-of control steps in ``mujoco.rollout`` calls; here a stand-in runs the same steps as one
-recorded ``mj_step`` call each (tests/test_fidelity.py checks that the native calls give
-the same bits).
+``mj_step`` ever changes the arm's joint positions. The world runs stretches of control
+steps in ``mujoco.rollout`` calls; here a stand-in runs the same steps as one recorded
+``mj_step`` call each (tests/test_fidelity.py checks that the native calls give the same
+bits).
 """
 import mujoco
 import numpy as np
@@ -76,7 +76,7 @@ class SteppedRollout:
         (model,), (data,), nsub = models, datas, self.world.substeps
         mujoco.mj_setState(model, data, state0[0], mujoco.mjtState.mjSTATE_FULLPHYSICS)
         for s in range(0, nstep, nsub):
-            data.ctrl[:] = control[0, s]
+            mujoco.mj_setState(model, data, control[0, s], control_spec)    # commands and welds
             mujoco.mj_step(model, data, nsub)
 
 

@@ -70,6 +70,7 @@ class SensorimotorModel:
         self._n = 0
         self._nb = 0                   # "buffered": rows [0, _nb) are the bulk, the rest the buffer
         self._bulk_tree: cKDTree | None = None
+        self._bulk_answers: dict[int, int] = {}    # distinct id -> the bulk tree's row for it
         self._buffer_tree: tuple[int, cKDTree] | None = None    # (rows it covers, tree)
         # distinct outputs; always the scan, never a tree: goals are uniform in the bounds,
         # mostly far from the (degenerate: curves, clusters) outcomes, where a KD-tree
@@ -164,7 +165,17 @@ class SensorimotorModel:
         if n_bulk > 1:
             if self._bulk_tree is None:
                 self._bulk_tree = _tree(self._index.points[self._uid[:nb]])
-            return int(self._bulk_tree.query(y, k=1)[1])
+                self._bulk_answers = {}
+            tied = [u for u, c in in_bulk if c]
+            if len(tied) > 1:
+                return int(self._bulk_tree.query(y, k=1)[1])
+            # one value at the minimum: its rows are identical points, which no split
+            # separates, so they share a leaf; the tree answers the first of them in
+            # that leaf's order, whatever y: one query per value and tree is enough
+            row = self._bulk_answers.get(tied[0])
+            if row is None:
+                row = self._bulk_answers[tied[0]] = int(self._bulk_tree.query(y, k=1)[1])
+            return row
         rows = [r for u, c in in_bulk for r in members[u][c:]]
         if len(rows) == 1:
             return rows[0]

@@ -34,7 +34,9 @@ from .spec import WorldSpec
 
 SUBSTEPS_NUMERIC = "hacob_substeps"
 _FULLPHYSICS = mujoco.mjtState.mjSTATE_FULLPHYSICS.value
-_CTRL = mujoco.mjtState.mjSTATE_CTRL.value
+# what a rollout is given per step: the commands and the welds' on/off (a user input in
+# MuJoCo's terms, not part of the physics state, which a rollout would otherwise reset)
+_INPUTS = mujoco.mjtState.mjSTATE_CTRL.value | mujoco.mjtState.mjSTATE_EQ_ACTIVE.value
 
 
 def substeps_of(model: mujoco.MjModel) -> int:
@@ -104,6 +106,8 @@ class MujocoToolWorld(World):
         self._models, self._datas = [self.model], [self.data]
         nstate = mujoco.mj_stateSize(self.model, _FULLPHYSICS)
         self._state0 = np.empty((1, nstate))
+        nphys = N_STEPS * self.substeps
+        self._inputs = np.empty((1, nphys, mujoco.mj_stateSize(self.model, _INPUTS)))
         self._warnings = self.data.warning.number            # a live view of the counts
         self.command_of_actuator = actuator_map(self.model, commands)
         self.n_dmps = int(max(commands.values())) + 1
@@ -172,12 +176,13 @@ class MujocoToolWorld(World):
         outcome values (all but ``_finish_batch``'s) into ``out``.
 
         A step *needs the rules* if it is sampled, closes the gripper (a grasp may happen)
-        or has ``on_step``; while a stick is held every step does. The steps from one that
-        needs them to the next run in one ``mujoco.rollout`` call (``_advance``): with
-        nothing held, no rule can act before that step's physics (``before_physics`` would
-        only note the gripper state, which ``idle`` and ``before_physics`` do after it),
-        so the same ``mj_step`` calls run on the same state, natively instead of one Python
-        call per control step; the bits are those of the step-by-step loop."""
+        or has ``on_step``. The steps from one that needs them to the next run in one
+        ``mujoco.rollout`` call (``_advance``): with nothing held, no rule can act before
+        that step's physics (``before_physics`` would only note the gripper state, which
+        ``idle`` and ``before_physics`` do after it), so the same ``mj_step`` calls run on
+        the same state, natively instead of one Python call per control step; the bits
+        are those of the step-by-step loop. While a stick is held, every step is under
+        the rules (a magnet may catch the ball after any of them)."""
         model, data, rules = self.model, self.data, self.rules
         mujoco.mj_resetData(model, data)
         rules.reset()
@@ -187,7 +192,8 @@ class MujocoToolWorld(World):
         opened = (ctrl_traj[:, rules.gripper_act] >= 0.0).tolist()
         needs = [True] * N_STEPS if on_step is not None else [
             t in samples or (t > 0 and opened[t - 1] and not opened[t]) for t in range(N_STEPS)]
-        controls = np.repeat(ctrl_traj, self.substeps, axis=0)      # one row per physics step
+        controls = self._inputs[0]                                   # one row per physics step
+        controls[:, :model.nu] = np.repeat(ctrl_traj, self.substeps, axis=0)
         k = 0
         t = 0
         while t < N_STEPS:
@@ -218,21 +224,24 @@ class MujocoToolWorld(World):
 
     def _advance(self, controls: np.ndarray, t: int, u: int, episode: int) -> None:
         """Control steps t..u (inclusive) from the current state: one ``mj_step`` call for
-        one step, else one ``mujoco.rollout`` call (which clears MuJoCo's warning counts
-        first, so they are checked before and after it)."""
+        one step, else one ``mujoco.rollout`` call, given the welds as they are (which
+        welds are on is an input to a rollout, not part of the state it starts from) and
+        checked for MuJoCo's warnings before and after (it clears their counts first)."""
         nsub = self.substeps
         if u == t:
-            self.data.ctrl[:] = controls[t * nsub]
+            self.data.ctrl[:] = controls[t * nsub, :self.model.nu]
             mujoco.mj_step(self.model, self.data, nsub)
             return
+        model, data = self.model, self.data
         if self._warnings.any():
-            check_warnings(self.data, episode)
-        mujoco.mj_getState(self.model, self.data, self._state0[0], _FULLPHYSICS)
-        n = (u + 1 - t) * nsub
-        self._rollout.rollout_.rollout(self._models, self._datas, n, _CTRL, self._state0, None,
-                                       controls[None, t * nsub:(u + 1) * nsub], None, None, None)
+            check_warnings(data, episode)
+        mujoco.mj_getState(model, data, self._state0[0], _FULLPHYSICS)
+        rows = controls[t * nsub:(u + 1) * nsub]
+        rows[:, model.nu:] = data.eq_active
+        self._rollout.rollout_.rollout(self._models, self._datas, len(rows), _INPUTS, self._state0, None,
+                                       rows[None], None, None, None)
         if self._warnings.any():
-            check_warnings(self.data, episode)
+            check_warnings(data, episode)
 
     @contextlib.contextmanager
     def _exclusive(self):
@@ -270,14 +279,29 @@ class MujocoToolWorld(World):
             raise ValueError(f"run_episode takes one motor vector of shape ({self.motor_dim},); got {np.shape(m)}")
         return self.run_commands(self.commands(m), on_step)
 
-    def run_commands(self, cmd, on_step=None) -> dict[str, np.ndarray]:
-        """``run_episode`` on given commands (50, n_dmps) in [-1, 1] instead of a DMP
-        rollout: scripted movements (tests, demonstrations) under the same loop and rules."""
+    def _checked(self, cmd) -> np.ndarray:
         cmd = np.asarray(cmd, dtype=float)
         if cmd.shape != (N_STEPS, self.n_dmps) or not np.isfinite(cmd).all():
             raise ValueError(f"commands must be finite, of shape ({N_STEPS}, {self.n_dmps}); got {cmd.shape}")
         if np.abs(cmd).max() > 1.0:
             raise ValueError("commands must lie in [-1, 1] (units of pi for the joints)")
+        return cmd
+
+    def execute_commands(self, cmd) -> np.ndarray:
+        """The outcome of given commands (50, n_dmps) in [-1, 1], by ``execute``'s own
+        path (its native stretches), where ``run_commands`` steps one control step at a
+        time: scripted movements through the learner's path."""
+        cmd = self._checked(cmd)
+        out = np.empty((1, self.sensory_dim))
+        with self._exclusive():
+            self._episode(cmd[:, self.command_of_actuator], out[0], 0)
+        self._finish_batch(out)
+        return np.clip(out[0], self.spec.sensory_low, self.spec.sensory_high)
+
+    def run_commands(self, cmd, on_step=None) -> dict[str, np.ndarray]:
+        """``run_episode`` on given commands (50, n_dmps) in [-1, 1] instead of a DMP
+        rollout: scripted movements (tests, demonstrations) under the same loop and rules."""
+        cmd = self._checked(cmd)
         model, data, rules = self.model, self.data, self.rules
         n_sticks = len(rules.stick_body)
         rec = {
