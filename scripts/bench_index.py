@@ -5,7 +5,8 @@ interest k-NN cannot skip much of its data.
 
 1. The hand module's 9 outcome values and the flat learner's 15, from the trial file,
    each distinct outcome once: ``ExactIndex`` (the scan) against ``GroupedIndex`` (grouped
-   by the gripper's exact values), for goals uniform in the bounds and for queries near a
+   by the gripper's exact values and, for the flat learner, by whether stick 1 is at
+   rest: the learner's index), for goals uniform in the bounds and for queries near a
    stored outcome with its exact gripper values. Both must give the same answers; the
    script checks that, then prints microseconds per query.
 2. Uniform goals in F-RGB's 15-value goal bounds (what its interest model stores): the
@@ -24,7 +25,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from hacob_mj import envs  # noqa: E402
 from hacob_mj.agent.grouped_index import GroupedIndex  # noqa: E402
-from hacob_mj.agent.modules import discrete_outputs  # noqa: E402
+from hacob_mj.agent.modules import discrete_outputs, rest_blocks  # noqa: E402
 from hacob_mj.agent.nn_index import ExactIndex  # noqa: E402
 
 
@@ -39,15 +40,16 @@ def indexes(path: Path) -> None:
     outcomes = np.load(path)["s"].astype(float)
     rng = np.random.default_rng(1)
     for name, cols in (("hand module, 9 values", spec.spaces["hand"].slice), ("F-RGB, 15 values", slice(0, 15))):
-        S = np.unique(outcomes[:, cols], axis=0)
-        rng.shuffle(S)
+        _, first = np.unique(outcomes[:, cols], axis=0, return_index=True)
+        S = outcomes[np.sort(first), cols]                     # each once, in the trial's order
         dim = S.shape[1]
         discrete = list(discrete_outputs(spec, cols))
         lo, hi = spec.sensory_low[cols], spec.sensory_high[cols]
         uniform = lo + (hi - lo) * rng.random((300, dim))
         near = S[rng.integers(0, len(S), 300)] + rng.normal(0, 0.01, (300, dim))
         near[:, discrete] = S[rng.integers(0, len(S), 300)][:, discrete]
-        exact, grouped = ExactIndex(dim, use_tree=False), GroupedIndex(dim, discrete)
+        exact = ExactIndex(dim, use_tree=False)
+        grouped = GroupedIndex(dim, discrete, blocks=rest_blocks(spec, cols))     # the learner's
         for p in S:
             exact.add(p)
             grouped.add(p)

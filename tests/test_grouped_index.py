@@ -72,6 +72,39 @@ def test_bad_discrete_coordinates_are_refused():
     for bad in ([], [3], [-1]):
         with pytest.raises(ValueError, match="discrete coordinates"):
             GroupedIndex(3, bad)
+    with pytest.raises(ValueError, match="disjoint"):
+        GroupedIndex(4, [0], blocks=[(0, 1)])
+
+
+def flat_like(rng, n):
+    """A flat learner's outcomes: hand (6 values), gripper (3, +-1), a stick (6) exactly at
+    its rest values in most episodes, else anywhere; a few exact duplicates."""
+    data = gripper_like(rng, n, 15, [6, 7, 8])
+    rest = rng.normal(size=6)
+    data[rng.random(n) < 0.7, 9:] = rest
+    data[0, 9:] = rest                                     # the first point: at rest
+    data[rng.random(n) < 0.05] = data[0]
+    return data
+
+
+def test_objects_at_rest_grouped_apart_with_the_brute_force_answers():
+    rng = np.random.default_rng(11)
+    data = flat_like(rng, 2500)
+    index = GroupedIndex(15, [6, 7, 8], capacity=4, blocks=[range(6), range(9, 15)])
+    for i, p in enumerate(data):
+        index.add(p)
+        if i % 37 == 0 or i > 2400:
+            at_rest_goal = rng.uniform(-1, 1, 15)
+            at_rest_goal[9:] = data[0, 9:]
+            for q in (rng.uniform(-1, 1, 15), data[rng.integers(i + 1)], at_rest_goal,
+                      data[rng.integers(i + 1)] + 1e-9 * rng.normal(size=15), rng.uniform(-50, 50, 15)):
+                ids, d = index.nearest(q)
+                want, dmin = brute_nearest(data[: i + 1], q)
+                assert np.array_equal(ids, want) and d == dmin
+    # the stick at rest is a pattern of its own: those groups scan the hand's 6 values only
+    # (and the copies of the first point, hand at its reference too, none)
+    scans = sorted({len(g.scanned) for g in index._order})
+    assert scans == [0, 6, 12] and sum(g.n for g in index._order if len(g.scanned) == 6) > 1500
 
 
 def test_sensorimotor_answers_do_not_depend_on_the_grouping():
@@ -82,8 +115,8 @@ def test_sensorimotor_answers_do_not_depend_on_the_grouping():
     X = rng.uniform(-1, 1, (1500, 12))
     Q = np.vstack([rng.uniform(-1, 1, (60, 9)), Y[rng.integers(0, 1500, 20)]])
     for rule in ("buffered", "random", "first"):
-        models = [SensorimotorModel(-np.ones(12), np.ones(12), 9, 0.05 * np.ones(12), rule, discrete=d)
-                  for d in ((), (6, 7, 8))]
+        models = [SensorimotorModel(-np.ones(12), np.ones(12), 9, 0.05 * np.ones(12), rule, discrete=d,
+                                    blocks=b) for d, b in (((), ()), ((6, 7, 8), ()), ((6, 7, 8), ((0, 1, 2), (3, 4, 5))))]
         answers = []
         for model in models:
             g = np.random.default_rng(5)
@@ -94,4 +127,24 @@ def test_sensorimotor_answers_do_not_depend_on_the_grouping():
                     out += [model.inverse(q, g) for q in Q[:10]]
             out += [model.inverse(q, g) for q in Q]
             answers.append(np.array(out))
-        assert answers[0].tobytes() == answers[1].tobytes(), rule
+        assert answers[0].tobytes() == answers[1].tobytes() == answers[2].tobytes(), rule
+
+
+def test_groups_keep_differences_below_float32_resolution():
+    # flat-like points a hair apart (1e-10) at an offset, half with the stick at rest: the
+    # float32 scans cannot order them, the margins and the exact check must
+    rng = np.random.default_rng(12)
+    base = rng.uniform(5, 10, 15)
+    data = base + rng.integers(-3, 4, (600, 15)) * 1e-10
+    data[:, 6:9] = rng.choice([-1.0, 1.0], (600, 3))
+    data[rng.random(600) < 0.5, 9:] = base[9:]
+    data[0, 9:] = base[9:]
+    index = GroupedIndex(15, [6, 7, 8], blocks=[range(6), range(9, 15)])
+    for p in data:
+        index.add(p)
+    for _ in range(60):
+        q = base + rng.normal(size=15) * rng.choice([1e-9, 1e-3, 1.0])
+        q[6:9] = rng.choice([-1.0, 1.0], 3)
+        ids, d = index.nearest(q)
+        want, dmin = brute_nearest(data, q)
+        assert np.array_equal(ids, want) and d == dmin

@@ -50,6 +50,23 @@ def discrete_outputs(spec: WorldSpec, out_slice) -> tuple[int, ...]:
     return tuple(j for j, i in enumerate(where.tolist()) if i in discrete)
 
 
+def rest_blocks(spec: WorldSpec, out_slice) -> tuple[tuple[int, ...], ...]:
+    """A module's output coordinates space by space, the discrete ones left out, if the
+    output spans several spaces (a flat learner's: hand and stick 1 in 2D). A space often
+    holds exactly its values at rest (a stick that no episode moved), and the index groups
+    those outcomes apart (a speed-up; the same answers). A module seeing one space stores
+    each distinct outcome once, so the rest value is one point there already."""
+    where = np.arange(spec.sensory_dim)[out_slice].tolist()
+    discrete = set(discrete_outputs(spec, out_slice))
+    blocks = []
+    for space in spec.spaces.values():
+        block = tuple(j for j, i in enumerate(where) if space.slice.start <= i < space.slice.stop
+                      and j not in discrete and not any(j in b for b in blocks))
+        if block:
+            blocks.append(block)
+    return tuple(blocks) if len(blocks) > 1 else ()
+
+
 def build_module(spec: WorldSpec, mod: Module, out_slice, out_low, out_high,
                  condition: Condition) -> LearningModule:
     in_low, in_high = spec.space_bounds(mod.input)
@@ -59,7 +76,7 @@ def build_module(spec: WorldSpec, mod: Module, out_slice, out_low, out_high,
     out_dim = len(np.asarray(out_low))
     sm = SensorimotorModel(in_low, in_high, out_dim, sigma, condition.nn_tie_rule,
                            buffer=condition.nn_buffer, clip=condition.motor_storage == "clipped",
-                           discrete=discrete_outputs(spec, out_slice))
+                           discrete=discrete_outputs(spec, out_slice), blocks=rest_blocks(spec, out_slice))
     interest = strategies.build("interest_measure", condition.interest_measure, out_low, out_high,
                                 condition)
     return LearningModule(mod, in_slice, out_slice, sm, interest)

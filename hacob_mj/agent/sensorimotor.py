@@ -47,12 +47,13 @@ class SensorimotorModel:
     with ``clip`` clipping to the input bounds (without, the answer may leave them: the 2016
     learner sent and stored it so, the world clipping what it executes). ``tie_rule``: see
     the module docstring; ``buffer``: the buffer size of "buffered". ``discrete``: output
-    coordinates with a few exact values (the gripper's), which the index groups by (only
-    faster: the same answers).
+    coordinates with a few exact values (the gripper's), and ``blocks``: sets of output
+    coordinates often exactly at rest (a stick's), which the index groups by (only faster:
+    the same answers; ``GroupedIndex``).
     """
 
     def __init__(self, in_low, in_high, out_dim: int, noise_sigma=None, tie_rule: str = "buffered",
-                 buffer: int = 200, clip: bool = False, discrete=()):
+                 buffer: int = 200, clip: bool = False, discrete=(), blocks=()):
         self.in_low = np.asarray(in_low, dtype=float)
         self.in_high = np.asarray(in_high, dtype=float)
         self.in_dim = int(self.in_low.shape[0])
@@ -76,8 +77,8 @@ class SensorimotorModel:
         # mostly far from the (degenerate: curves, clusters) outcomes, where a KD-tree
         # visits most of its leaves (measured slower than the scan at 8k-30k distinct
         # outcomes of a real trial, 2-D to 9-D; see hacob_mj.agent.nn_index)
-        self._index = GroupedIndex(self.out_dim, discrete) if len(discrete) else \
-            ExactIndex(self.out_dim, use_tree=False)
+        self._index = GroupedIndex(self.out_dim, discrete, blocks=blocks) if len(discrete) or len(blocks) \
+            else ExactIndex(self.out_dim, use_tree=False)
         self._ids: dict[bytes, int] = {}           # output value -> distinct id
         self._members: list[list[int]] = []        # distinct id -> rows, in insertion order
 
