@@ -121,3 +121,23 @@ def test_float32_filter_keeps_differences_below_its_resolution(dim):
         want, dmin = brute_nearest(data, q)
         assert np.array_equal(ids, want) and d == dmin
         assert np.array_equal(index.knn(q, 20), brute_knn(data, q, 20))
+
+
+def test_the_scan_copy_made_at_the_first_query_then_kept_up():
+    # an index only filled (a deferred interest model's) holds no float32 copy; the first
+    # query makes it from what is stored, later points are added to it as they come
+    rng = np.random.default_rng(21)
+    data = rng.normal(size=(3000, 9))
+    index = ExactIndex(9, use_tree=False, capacity=4)
+    for p in data[:1500]:
+        index.add(p)
+    assert index._pt is None
+    for i, p in enumerate(data[1500:], start=1500):
+        if i % 100 == 0:
+            q = rng.normal(size=9)
+            want, dmin = brute_nearest(data[:i], q)
+            ids, d = index.nearest(q)
+            assert np.array_equal(ids, want) and d == dmin
+            assert np.array_equal(index.knn(q, 20), brute_knn(data[:i], q, 20))
+        index.add(p)
+    assert index._pt.shape[1] >= 3000

@@ -13,6 +13,7 @@ what was observed; only the babbling module scores its goal).
 """
 from __future__ import annotations
 
+from array import array
 from dataclasses import dataclass
 
 import numpy as np
@@ -62,7 +63,7 @@ class Learner:
         # time (the same numbers, ``interest_log``)
         self.defers_interest = not self._reads_interest() and all(
             hasattr(mod.interest, "defer") for mod in self.modules)
-        self._scored: list[int] = []      # deferred: per learn(), the module that scored a goal
+        self._scored = array("h")         # deferred: per learn(), the module that scored a goal
         if self.defers_interest:
             for mod in self.modules:
                 mod.interest.defer()
@@ -131,7 +132,7 @@ class Learner:
         ``interests()`` read then would have given it; only when ``defers_interest``."""
         if not self.defers_interest:
             raise RuntimeError("interest_log is kept only by a learner that defers its interests")
-        scored = np.array(self._scored, dtype=np.intp)
+        scored = np.frombuffer(self._scored, dtype=np.int16)
         out = np.empty((len(scored), self.n_modules))
         for j, mod in enumerate(self.modules):
             out[:, j] = mod.interest.trajectory()[np.cumsum(scored == j)]

@@ -11,11 +11,12 @@ change of competence over the module's recent goals, wherever they were.
 from __future__ import annotations
 
 import math
+from array import array
 
 import numpy as np
 
 from .nn_index import ExactIndex
-from .prefix_knn import prefix_knn
+from .prefix_knn import prefix_knn_blocks
 
 
 class GoalSpace:
@@ -72,8 +73,8 @@ class InterestModel(GoalSpace):
         self._interest = 0.0
         self._goals = ExactIndex(self.dim)
         self._deferred = False
-        self._pending: list[int] = []              # stored goals scored, interest not yet
-        self._trajectory: list[float] | None = None
+        self._pending = array("q")                 # stored goals scored, interest not yet
+        self._trajectory: array | None = None
 
     @property
     def interest(self) -> float:
@@ -92,7 +93,7 @@ class InterestModel(GoalSpace):
         (``trajectory``)."""
         self._deferred = True
         if self._trajectory is None:
-            self._trajectory = [self.interest]
+            self._trajectory = array("d", [self.interest])
 
     def trajectory(self) -> np.ndarray:
         """The module interest when ``defer`` was called, then after each update since."""
@@ -132,11 +133,11 @@ class InterestModel(GoalSpace):
 
     def _catch_up(self) -> None:
         """The pending updates, in order: each goal against the goals stored before it."""
-        pending, self._pending = self._pending, []
-        many = [j for j in pending if j > self.k]
-        near = iter(prefix_knn(self._goals.points, many, self.k))
+        pending, self._pending = np.frombuffer(self._pending, dtype=np.int64), array("q")
+        blocks = prefix_knn_blocks(self._goals.points, pending[pending > self.k], self.k)
+        near = (row for block in blocks for row in block)
         interest, c = self._interest, self._c
-        for j in pending:
+        for j in pending.tolist():
             expected = float(np.mean(c[next(near)])) if j > self.k else self._expected_few(j)
             interest += (abs(float(c[j]) - expected) - interest) / self.rate
             self._trajectory.append(interest)

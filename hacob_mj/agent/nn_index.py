@@ -102,9 +102,10 @@ class ExactIndex(StoredPoints):
     def __init__(self, dim: int, use_tree: bool | None = None, capacity: int = 1024):
         super().__init__(dim, capacity)
         self.use_tree = dim <= TREE_MAX_DIM if use_tree is None else bool(use_tree)
-        # the filter's copy: float32, one row per dimension, and |p|^2
-        self._pt = np.empty((0 if self.use_tree else self.dim, capacity), dtype=np.float32)
-        self._sq = np.empty(0 if self.use_tree else capacity, dtype=np.float32)
+        # the filter's copy: float32, one row per dimension, and |p|^2; made at the first
+        # query (an index that is only filled, a deferred interest model's, needs none)
+        self._pt: np.ndarray | None = None
+        self._sq: np.ndarray | None = None
         self._sq_max = 0.0
         # tree mode: [0, _nb) in the bulk tree, [_nb, _nr) in the recent tree, then the buffer
         self._trees: list[tuple[cKDTree, int]] = []     # (tree, id of its first point)
@@ -113,7 +114,7 @@ class ExactIndex(StoredPoints):
 
     def add(self, x) -> int:
         x, n = self._append(x)
-        if not self.use_tree:
+        if self._pt is not None:
             if n == self._pt.shape[1]:
                 self._pt = np.concatenate([self._pt, np.empty_like(self._pt)], axis=1)
                 self._sq = np.concatenate([self._sq, np.empty_like(self._sq)])
@@ -139,8 +140,19 @@ class ExactIndex(StoredPoints):
 
     # -- candidates: a superset of the answer, never missing a point of it ----------------
 
+    def _scan_copy(self) -> None:
+        """The filter's float32 copy of the points stored so far (``add`` keeps it up)."""
+        n, p = self._n, self._p[: self._n]
+        self._pt = np.empty((self.dim, self._p.shape[0]), dtype=np.float32)
+        self._pt[:, :n] = p.T
+        self._sq = np.empty(self._p.shape[0], dtype=np.float32)
+        self._sq[:n] = np.einsum("ji,ji->i", self._pt[:, :n], self._pt[:, :n])
+        self._sq_max = float(np.einsum("ij,ij->i", p, p).max()) if n else 0.0
+
     def _filter(self, x: np.ndarray, k: int) -> np.ndarray:
         """Ids whose approximate squared distance is within a safe margin of the k-th."""
+        if self._pt is None:
+            self._scan_copy()
         n = self._n
         x32 = x.astype(np.float32)
         approx = np.einsum("j,ji->i", x32, self._pt[:, :n])   # numpy loops, not BLAS

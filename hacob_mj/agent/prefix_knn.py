@@ -20,9 +20,9 @@ import numpy as np
 
 from .nn_index import _EPS32, _REL
 
-BLOCK = 256          # queries per matrix product
-CHUNK = 8192         # stored points per matrix product
-SAMPLE = 8192        # the points just before a block, for the first bound on the k-th
+BLOCK = 64           # queries per matrix product
+CHUNK = 4096         # stored points per matrix product
+SAMPLE = 4096        # the points just before a block, for the first bound on the k-th
 
 
 def _hits(mask: np.ndarray) -> np.ndarray:
@@ -39,12 +39,21 @@ def prefix_knn(points: np.ndarray, queries, k: int) -> np.ndarray:
 
     ``points``: (n, d) float64; ``queries``: ascending indices with k < j < n.
     """
+    out = np.empty((len(queries), int(k)), dtype=np.intp)
+    r = 0
+    for block in prefix_knn_blocks(points, queries, k):
+        out[r:r + len(block)] = block
+        r += len(block)
+    return out
+
+
+def prefix_knn_blocks(points: np.ndarray, queries, k: int):
+    """``prefix_knn``, a block of rows at a time (the memory of one block, not of all)."""
     points = np.asarray(points, dtype=float)
     queries = np.asarray(queries, dtype=np.intp)
     k = int(k)
-    out = np.empty((len(queries), k), dtype=np.intp)
     if len(queries) == 0:
-        return out
+        return
     if k < 1 or queries[0] <= k or queries[-1] >= len(points) or (np.diff(queries) <= 0).any():
         raise ValueError(f"prefix_knn: queries must ascend strictly within ({k}, {len(points)}) for k = {k}")
     n, d = queries[-1], points.shape[1]
@@ -56,9 +65,7 @@ def prefix_knn(points: np.ndarray, queries, k: int) -> np.ndarray:
     products = np.empty(BLOCK * max(CHUNK, SAMPLE), dtype=np.float32)
     masks = np.empty(BLOCK * CHUNK, dtype=bool)
     for r0 in range(0, len(queries), BLOCK):
-        js = queries[r0:r0 + BLOCK]
-        out[r0:r0 + len(js)] = _block(points, stored, js, k, p_max, products, masks)
-    return out
+        yield _block(points, stored, queries[r0:r0 + BLOCK], k, p_max, products, masks)
 
 
 def _block(points, stored, js, k, p_max, products, masks) -> np.ndarray:
