@@ -172,7 +172,9 @@ class SensorimotorModel:
                 return int(self._bulk_tree.query(y, k=1)[1])
             # one value at the minimum: its rows are identical points, which no split
             # separates, so they share a leaf; the tree answers the first of them in
-            # that leaf's order, whatever y: one query per value and tree is enough
+            # that leaf's order, whatever y: one query per value and tree is enough.
+            # (Only where the tree's own rounding would put another stored value within
+            # a last bit of the same distance could it have answered otherwise.)
             row = self._bulk_answers.get(tied[0])
             if row is None:
                 row = self._bulk_answers[tied[0]] = int(self._bulk_tree.query(y, k=1)[1])

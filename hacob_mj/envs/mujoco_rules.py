@@ -30,9 +30,9 @@ welds are the model's only possible constraints (no joint or tendon limits, cont
 friction loss, flexes or other equalities: ``welds_only_constraints``), the constraint
 stage is switched off (``mjDSBL_CONSTRAINT``) while no weld is on. It then has nothing to
 solve, and skipping it changes no bit (tests/test_fidelity.py) but saves about 5 % of a
-physics step. So one MjModel serves one
-simulation: rules built on a model that already has rules on another MjData (a
-``physics.copy(share_model=True)``, say) are refused; give each simulation its own model.
+physics step. So one MjModel serves one simulation: rules built on a model that already
+has rules on another MjData (a ``physics.copy(share_model=True)``, say) are refused; give
+each simulation its own model.
 """
 from __future__ import annotations
 
