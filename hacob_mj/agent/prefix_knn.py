@@ -63,7 +63,7 @@ def prefix_knn_blocks(points: np.ndarray, queries, k: int):
     stored[:, d] = np.einsum("ij,ij->i", stored[:, :d], stored[:, :d])
     p_max = float(np.sqrt(np.einsum("ij,ij->i", points[:n], points[:n]).max()))
     products = np.empty(BLOCK * max(CHUNK, SAMPLE), dtype=np.float32)
-    masks = np.empty(BLOCK * CHUNK, dtype=bool)
+    masks = np.empty(BLOCK * CHUNK + 8, dtype=bool)         # + 8: whole words for _hits
     for r0 in range(0, len(queries), BLOCK):
         yield _block(points, stored, queries[r0:r0 + BLOCK], k, p_max, products, masks)
 
