@@ -86,7 +86,7 @@ def test_deferred_scoring_gives_the_online_interests_bit_for_bit(dim):
         online.update(goal, reached)
         assert late.update(goal, reached)[1] is None       # not known yet
         after.append(online.interest)
-        if t == 400:
+        if t == 400 or t > 800:                             # a read catches up, one goal too
             assert late.interest == online.interest and not late._pending
     assert late.trajectory().tobytes() == np.array(after).tobytes()
     assert late.interest == online.interest and late.competences.tobytes() == online.competences.tobytes()

@@ -60,6 +60,14 @@ def test_candidates_differing_below_float32_resolution(small_blocks):
     np.testing.assert_array_equal(pk.prefix_knn(points, queries, 20), one_at_a_time(points, queries, 20))
 
 
+def test_a_few_queries_answered_from_every_distance(small_blocks):
+    # fewer queries than a block (a reader every iteration) take the float64 path
+    points = np.random.default_rng(4).integers(-2, 3, (900, 4)).astype(float)    # ties
+    for queries in ([21], [400, 899], list(range(500, 531))):
+        assert len(queries) < pk.BLOCK
+        np.testing.assert_array_equal(pk.prefix_knn(points, queries, 20), one_at_a_time(points, queries, 20))
+
+
 def test_bad_queries_are_refused():
     points = np.zeros((100, 2))
     assert pk.prefix_knn(points, [], 20).shape == (0, 20)

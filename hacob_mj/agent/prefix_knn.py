@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .nn_index import _EPS32, _REL
+from .nn_index import _EPS32, _REL, sqdist
 
 BLOCK = 64           # queries per matrix product
 CHUNK = 4096         # stored points per matrix product
@@ -56,6 +56,10 @@ def prefix_knn_blocks(points: np.ndarray, queries, k: int):
         return
     if k < 1 or queries[0] <= k or queries[-1] >= len(points) or (np.diff(queries) <= 0).any():
         raise ValueError(f"prefix_knn: queries must ascend strictly within ({k}, {len(points)}) for k = {k}")
+    if len(queries) < BLOCK:           # a few (a reader every iteration): no float32 copy
+        for j in queries.tolist():
+            yield _one(points, j, k)[None]
+        return
     n, d = queries[-1], points.shape[1]
     # (points, |p|^2) in float32, so that one product gives |p|^2 - 2 p.x
     stored = np.empty((n, d + 1), dtype=np.float32)
@@ -66,6 +70,13 @@ def prefix_knn_blocks(points: np.ndarray, queries, k: int):
     masks = np.empty(BLOCK * CHUNK + 8, dtype=bool)         # + 8: whole words for _hits
     for r0 in range(0, len(queries), BLOCK):
         yield _block(points, stored, queries[r0:r0 + BLOCK], k, p_max, products, masks)
+
+
+def _one(points: np.ndarray, j: int, k: int) -> np.ndarray:
+    """The k nearest of points[:j] to points[j] by (sqdist, id), from every distance."""
+    dist = sqdist(points[:j], points[j])
+    cand = np.flatnonzero(dist <= np.partition(dist, k - 1)[k - 1])
+    return cand[np.lexsort((cand, dist[cand]))][:k]
 
 
 def _block(points, stored, js, k, p_max, products, masks) -> np.ndarray:
