@@ -16,6 +16,8 @@ def test_world_bench_reports_the_share_of_its_own_floor():
     share = out["mujoco_share_of_floor"]
     assert share["floor_episodes_per_s"] == floor
     assert share["share"] == pytest.approx(out["mujoco_execute_random"]["episodes_per_s"] / floor)
+    own = out["mujoco_execute_random"]["episodes_per_s"] / out["episodes_physics"]["episodes_per_s"]
+    assert out["mujoco_share_of_episodes_physics"]["share"] == pytest.approx(own)
 
 
 def test_compare_keeps_the_best_round_per_side_and_divides():

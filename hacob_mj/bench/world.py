@@ -5,7 +5,10 @@ per iteration), on random motor parameters and on episodes that move the ball (w
 active most of the episode: the costly case); the MuJoCo world batched; the kinematic world
 batched; and the raw physics floor: the same number of physics steps per episode with no
 Python work in between (one ``mj_step`` call of 50 x substeps after ``mj_resetData``), and
-with the Python loop of 50 bare ``mj_step(substeps)`` calls. Each figure is the best of
+with the Python loop of 50 bare ``mj_step(substeps)`` calls; and the physics of the same
+random episodes alone: their commands, every physics step, in one ``mujoco.rollout`` call
+(no rule acts, the welds stay off: what ``execute`` would cost with nothing but the
+simulation, the arm moving as it does). Each figure is the best of
 ``--world-repeats`` timings (wall clock, ``time.perf_counter``); the CPU time of the same
 run is printed too, since the machine may be shared.
 """
@@ -87,6 +90,32 @@ def physics_floor(world, episodes: int, repeats: int) -> dict:
     return out
 
 
+def episodes_physics(world, M: np.ndarray, repeats: int) -> dict:
+    """The physics of episodes M alone: their commands (clipped as ``execute`` clips them)
+    through every physics step from rest, all of them in one ``mujoco.rollout`` call."""
+    import mujoco
+    import mujoco.rollout
+    from ..dmp import checked_commands
+    model, data = world.model, world.data
+    params = np.clip(M, world.spec.motor_low, world.spec.motor_high)
+    traj = checked_commands(params, world.n_dmps)[:, :, world.command_of_actuator]
+    controls = np.ascontiguousarray(np.repeat(traj, world.substeps, axis=1))      # (n, 50 x substeps, nu)
+    world.reset()
+    full = mujoco.mjtState.mjSTATE_FULLPHYSICS.value
+    state0 = np.empty((1, mujoco.mj_stateSize(model, full)))
+    mujoco.mj_getState(model, data, state0[0], full)
+    state0 = np.repeat(state0, len(M), axis=0)
+    pool, models = mujoco.rollout.Rollout(nthread=0), [model] * len(M)      # one model per episode
+
+    def native():
+        pool.rollout_.rollout(models, [data], controls.shape[1], mujoco.mjtState.mjSTATE_CTRL.value,
+                              state0, None, controls, None, None, None)
+
+    wall, cpu = _best(native, repeats)
+    world.reset()
+    return {"episodes_per_s": len(M) / wall, "cpu_episodes_per_s": len(M) / cpu, "episodes": len(M)}
+
+
 def run(args) -> dict:
     from .. import envs
     n = int(getattr(args, "world_episodes", 1000))
@@ -125,11 +154,17 @@ def run(args) -> dict:
         results[key] = row
         print(f"{label:58s} {row['episodes_per_s']:9.0f} episodes/s  "
               f"({row['cpu_episodes_per_s']:.0f} per CPU second, best of {repeats} x {n})", flush=True)
+    results["episodes_physics"] = row = episodes_physics(world, M, repeats)
+    print(f"{'the random episodes physics alone, 1 mujoco.rollout call':58s} {row['episodes_per_s']:9.0f} "
+          f"episodes/s  ({row['cpu_episodes_per_s']:.0f} per CPU second, best of {repeats} x {n})", flush=True)
     # issue 11's first figure: the learner's path (one execute per call) as a share of the
     # fastest way this same run found to do the same physics steps
     floor_rate = max(floor["floor_one_call"]["episodes_per_s"], floor["floor_50_calls"]["episodes_per_s"])
     share = results["mujoco_execute_random"]["episodes_per_s"] / floor_rate
     results["mujoco_share_of_floor"] = {"share": share, "floor_episodes_per_s": floor_rate}
     print(f"{'MuJoCo execute(m), random m, as a share of the floor':58s} {100 * share:8.1f} %", flush=True)
+    own = results["mujoco_execute_random"]["episodes_per_s"] / row["episodes_per_s"]
+    results["mujoco_share_of_episodes_physics"] = {"share": own}
+    print(f"{'MuJoCo execute(m), random m, as a share of its own physics':58s} {100 * own:8.1f} %", flush=True)
     results["mujoco_substeps"] = {"substeps": world.substeps, "timestep": float(world.model.opt.timestep)}
     return results
