@@ -101,7 +101,8 @@ class MujocoToolWorld(World):
         self.reset()
         check_model(self.model, self.data, self.rules, str(self.xml_path))
         self._running = threading.Lock()     # one episode at a time: the world is one simulation
-        # rollout of quiet stretches on this very MjData (no thread pool): its scratch arrays
+        # quiet stretches run as mujoco.rollout calls on this very MjData (no thread pool),
+        # from these buffers: the start state, and per physics step the commands and welds
         self._rollout = mujoco.rollout.Rollout(nthread=0)
         self._models, self._datas = [self.model], [self.data]
         nstate = mujoco.mj_stateSize(self.model, _FULLPHYSICS)
