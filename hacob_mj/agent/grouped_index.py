@@ -28,12 +28,11 @@ from .nn_index import _EPS32, _REL, StoredPoints
 
 
 class _Group:
-    """The points of one pattern: their ids, the coordinates fixed in the pattern and its
-    values there, and the filter's copy of the other coordinates (float32, one row per
-    coordinate, and |p|^2)."""
+    """The points of one pattern: their ids, and the filter's copy of the coordinates the
+    pattern does not fix (``scanned``; float32, one row per coordinate, and |p|^2)."""
 
-    def __init__(self, fixed: np.ndarray, values: np.ndarray, scanned: np.ndarray):
-        self.fixed, self.values, self.scanned = fixed, values, scanned
+    def __init__(self, scanned: np.ndarray):
+        self.scanned = scanned
         self.ids = np.empty(64, dtype=np.intp)
         self.pt = np.empty((len(scanned), 64), dtype=np.float32)
         self.sq = np.empty(64, dtype=np.float32)
@@ -85,9 +84,8 @@ class GroupedIndex(StoredPoints):
         group = self._groups.get(key)
         if group is None:
             fixed = np.concatenate([self.discrete, *(b for b, rest in zip(self.blocks, at_rest) if rest)])
-            fixed = np.sort(fixed).astype(np.intp)
             scanned = np.setdiff1d(np.arange(self.dim), fixed).astype(np.intp)
-            group = self._groups[key] = _Group(fixed, x0[fixed], scanned)
+            group = self._groups[key] = _Group(scanned)
             self._order.append(group)
             mask = np.zeros((1, self.dim))
             mask[0, fixed] = 1.0

@@ -95,11 +95,9 @@ def episodes_physics(world, M: np.ndarray, repeats: int) -> dict:
     through every physics step from rest, all of them in one ``mujoco.rollout`` call."""
     import mujoco
     import mujoco.rollout
-    from ..dmp import checked_commands
     model, data = world.model, world.data
-    params = np.clip(M, world.spec.motor_low, world.spec.motor_high)
-    traj = checked_commands(params, world.n_dmps)[:, :, world.command_of_actuator]
-    controls = np.ascontiguousarray(np.repeat(traj, world.substeps, axis=1))      # (n, 50 x substeps, nu)
+    ctrl = world.actuator_commands(np.clip(M, world.spec.motor_low, world.spec.motor_high))
+    controls = np.ascontiguousarray(np.repeat(ctrl, world.substeps, axis=1))      # (n, 50 x substeps, nu)
     world.reset()
     full = mujoco.mjtState.mjSTATE_FULLPHYSICS.value
     state0 = np.empty((1, mujoco.mj_stateSize(model, full)))

@@ -226,23 +226,22 @@ class MujocoToolWorld(World):
     def _advance(self, controls: np.ndarray, t: int, u: int, episode: int) -> None:
         """Control steps t..u (inclusive) from the current state: one ``mj_step`` call for
         one step, else one ``mujoco.rollout`` call, given the welds as they are (which
-        welds are on is an input to a rollout, not part of the state it starts from) and
-        checked for MuJoCo's warnings before and after (it clears their counts first)."""
+        welds are on is an input to a rollout, not part of the state it starts from). A
+        rollout clears MuJoCo's warning counts first, so they are checked before it; its
+        own are checked before the next one or at the end of the episode."""
         nsub = self.substeps
         if u == t:
             self.data.ctrl[:] = controls[t * nsub, :self.model.nu]
             mujoco.mj_step(self.model, self.data, nsub)
             return
         model, data = self.model, self.data
-        if self._warnings.any():
-            check_warnings(data, episode)
+        if self._warnings.any():             # the counts since the last rollout, which a
+            check_warnings(data, episode)    # rollout clears; its own: at the next check
         mujoco.mj_getState(model, data, self._state0[0], _FULLPHYSICS)
         rows = controls[t * nsub:(u + 1) * nsub]
         rows[:, model.nu:] = data.eq_active
         self._rollout.rollout_.rollout(self._models, self._datas, len(rows), _INPUTS, self._state0, None,
                                        rows[None], None, None, None)
-        if self._warnings.any():
-            check_warnings(data, episode)
 
     @contextlib.contextmanager
     def _exclusive(self):
@@ -255,15 +254,23 @@ class MujocoToolWorld(World):
         finally:
             self._running.release()
 
-    def _execute_batch(self, M: np.ndarray) -> np.ndarray:
-        traj = checked_commands(M, self.n_dmps)          # (n, 50, d); M validated by execute_batch
-        ctrl = np.ascontiguousarray(traj[:, :, self.command_of_actuator])       # (n, 50, nu)
-        out = np.empty((M.shape[0], self.sensory_dim))
+    def actuator_commands(self, M: np.ndarray) -> np.ndarray:
+        """(n, 50, nu) actuator commands of validated, clipped motor parameters M (n, d)."""
+        traj = checked_commands(M, self.n_dmps)                           # (n, 50, n_dmps)
+        return np.ascontiguousarray(traj[:, :, self.command_of_actuator])
+
+    def _outcomes(self, ctrl: np.ndarray, on_step=None) -> np.ndarray:
+        """The episodes of actuator commands ctrl (n, 50, nu), each from rest: their
+        outcomes (n, sensory_dim), unclipped."""
+        out = np.empty((ctrl.shape[0], self.sensory_dim))
         with self._exclusive():
-            for e in range(M.shape[0]):
-                self._episode(ctrl[e], out[e], e)
+            for e in range(ctrl.shape[0]):
+                self._episode(ctrl[e], out[e], e, on_step)
         self._finish_batch(out)
         return out
+
+    def _execute_batch(self, M: np.ndarray) -> np.ndarray:
+        return self._outcomes(self.actuator_commands(M))          # M validated by execute_batch
 
     def run_episode(self, m, on_step=None) -> dict[str, np.ndarray]:
         """One episode from rest with per-step records, for rendering and inspection.
@@ -292,11 +299,7 @@ class MujocoToolWorld(World):
         """The outcome of given commands (50, n_dmps) in [-1, 1], by ``execute``'s own
         path (its native stretches), where ``run_commands`` steps one control step at a
         time: scripted movements through the learner's path."""
-        cmd = self._checked(cmd)
-        out = np.empty((1, self.sensory_dim))
-        with self._exclusive():
-            self._episode(cmd[:, self.command_of_actuator], out[0], 0)
-        self._finish_batch(out)
+        out = self._outcomes(self._checked(cmd)[None, :, self.command_of_actuator])
         return np.clip(out[0], self.spec.sensory_low, self.spec.sensory_high)
 
     def run_commands(self, cmd, on_step=None) -> dict[str, np.ndarray]:
@@ -326,9 +329,6 @@ class MujocoToolWorld(World):
             if on_step is not None:
                 on_step(t, model, data)
 
-        out = np.empty((1, self.sensory_dim))
-        with self._exclusive():
-            self._episode(cmd[:, self.command_of_actuator], out[0], 0, on_step=record)   # from rest
-        self._finish_batch(out)
+        out = self._outcomes(cmd[None, :, self.command_of_actuator], on_step=record)
         rec["outcome"] = np.clip(out[0], self.spec.sensory_low, self.spec.sensory_high)
         return rec

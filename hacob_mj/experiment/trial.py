@@ -80,7 +80,7 @@ def run_trial(env, condition, iterations: int, seed: int, overrides: dict | None
     M = np.empty((n, spec.motor_dim))
     S = np.empty((n, spec.sensory_dim))
     babbling = np.empty(n, dtype=np.int16)
-    interests = np.empty((n, learner.n_modules))
+    interests = None if learner.defers_interest else np.empty((n, learner.n_modules))
     tool_it, tool_goal, tool_mod = [], [], []
     numbers = learner.numbers
 
