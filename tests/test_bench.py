@@ -35,3 +35,12 @@ def test_compare_keeps_the_best_round_per_side_and_divides():
     assert "| learner F-RGB@100000: mean_ms | 2 | 1 | 0.50 |" in rows
     assert "| trial c on w: seconds | 60 | 30 | 0.50 |" in rows
     assert "| trial c on w: peak RSS MiB | 250 | 240 | 0.96 |" in rows
+
+
+def test_the_parts_script_times_each_part_of_an_episode_and_of_the_late_scoring():
+    parts = load_script("bench_parts")
+    us = parts.episode_parts(1, episodes=8, sticks=3)
+    assert len(us) == 6 and all(v > 0 for v in us.values())
+    scoring = parts.scoring_parts(1, goals=600)
+    assert scoring["whole_s"] > 0 and scoring["per_goal_us"] > 0
+    assert sorted(parts.tree_parts(1, points=100)) == [(2, 1), (2, 21), (6, 1), (6, 21)]
