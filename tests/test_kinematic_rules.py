@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 from scipy.optimize import least_squares
 
-from hacob_mj import envs
+from hacob_mj import dmp, envs
 from hacob_mj.analysis.behaviour import OBJECT, STICK, behaviour
 from hacob_mj.envs import kinematic as K
 from hacob_mj.envs import planar_spec as P
@@ -215,6 +215,29 @@ def test_batch_equals_single():
     S = WORLD.execute_batch(M)
     for i in np.random.default_rng(4).choice(2000, 20, replace=False):
         np.testing.assert_array_equal(S[i], WORLD.execute(M[i]))
+
+
+def test_one_episode_path_is_the_batch_path_bit_for_bit():
+    # execute(m) takes outcome_one (the learner's one episode per call); it must give the
+    # batched rules' bytes: on random episodes, those of them that move a stick, and
+    # scripted grasps, catches and releases (first closing near a handle at step 10, a
+    # second stick, the ball caught then released), with and without the commands' clip
+    rng = np.random.default_rng(11)
+    traj = dmp.rollout(rng.uniform(-1, 1, (6000, 12)))
+    scripted = [grasp_then_move(HANDLE1, 0.1, np.array([0.2, -0.2, 0.1])),
+                grasp_then_move(HANDLE2, 0.15, np.array([-0.2, 0.2, 0.1]), close_step=3),
+                catch_trajectory(0.05), catch_trajectory(0.05, release_at=35),
+                catch_trajectory(0.05, handle=HANDLE2, length=P.STICKS[1][0]), catch_trajectory(0.2)]
+    # the scripted joint commands reach past [-1, 1] nowhere; scaled, the clip is exercised
+    traj = np.concatenate([traj, np.array(scripted), 1.6 * np.array(scripted)])
+    for clip in (True, False):
+        t = np.clip(traj, -1.0, 1.0) if clip else traj
+        rec = K.simulate(t)
+        batch = K.outcome(rec["hand"], rec["gripper"], rec["magnets"], rec["ball"])
+        one = np.concatenate([K.outcome_one(t[i:i + 1]) for i in range(len(t))])
+        moved = (batch[:, 9:] != batch[0, 9:]).any(axis=1)
+        assert moved.sum() >= 40 and (batch[:, P.LAYOUT.index("ball_x")] != P.BALL_REST[0]).sum() >= 4
+        assert one.tobytes() == batch.tobytes()
 
 
 def test_random_babbling_rates_are_the_measured_ones():

@@ -125,10 +125,16 @@ def _step_rules_one(hand, hand_angle, closing, changed, t0):
     """``_step_rules`` for one episode, on Python floats: the same operations in the same
     order, so the same bits (numpy's per-step overhead made a single episode cost ~1 ms).
     The cosines and sines come from numpy, as in the batched rules."""
-    h = hand[0].tolist()
+    rec, ball = _rules_one(hand[0].tolist(), hand_angle, closing[0].tolist(), changed[0].tolist(), t0)
+    return np.array(rec)[None], np.array([ball])
+
+
+def _rules_one(h, hand_angle, closing, changed, t0):
+    """``_step_rules_one`` on the hand positions (a list of 50 (x, y)) and the closing and
+    changed steps as lists: the magnets of steps t0..49 as a list of ((x, y), (x, y)), and
+    the final ball (x, y)."""
     cos_h = np.cos(np.pi * hand_angle[0]).tolist()
     sin_h = np.sin(np.pi * hand_angle[0]).tolist()
-    closing, changed = closing[0].tolist(), changed[0].tolist()
     rest = np.array([s[3] for s in P.STICKS])
     cos_r, sin_r = np.cos(np.pi * rest).tolist(), np.sin(np.pi * rest).tolist()
     lengths = [s[0] for s in P.STICKS]
@@ -140,29 +146,93 @@ def _step_rules_one(hand, hand_angle, closing, changed, t0):
     r_grasp, r_magnet = P.GRASP_RADIUS, P.MAGNET_RADIUS
     bx, by = (float(v) for v in P.BALL_REST)
     caught = -1
-    out = np.empty((1, N_STEPS - t0, 2, 2))
-    rec = out[0]
+    rec = []
     for t in range(t0, N_STEPS):
         x, y = h[t]
+        if changed[t]:                # release first: let go at a change of the gripper state
+            held = [False] * len(lengths)
         for i in sticks:
-            if changed[t]:
-                held[i] = False
             if closing[t] and not held[i]:
                 dx, dy = hx[i] - x, hy[i] - y
                 held[i] = math.sqrt(dx * dx + dy * dy) <= r_grasp
             if held[i]:
                 hx[i], hy[i] = x, y
                 mags[i] = (x + lengths[i] * cos_h[t], y + lengths[i] * sin_h[t])
-        rec[t - t0] = mags
+        rec.append(tuple(mags))
         if caught < 0:
-            for i in sticks:          # stick 1 is checked before stick 2
-                dx, dy = mags[i][0] - bx, mags[i][1] - by
-                if math.sqrt(dx * dx + dy * dy) <= r_magnet:
-                    caught = i
-                    break
+            # stick 1 is checked before stick 2; a stick not held has not moved since its
+            # last check (at t0 all are checked), which found it out of reach of the ball
+            # (still at rest), so only the held ones can catch it
+            for i in sticks:
+                if held[i] or t == t0:
+                    dx, dy = mags[i][0] - bx, mags[i][1] - by
+                    if math.sqrt(dx * dx + dy * dy) <= r_magnet:
+                        caught = i
+                        break
         if caught >= 0:
             bx, by = mags[caught]
-    return out, np.array([[bx, by]])
+    return rec, (bx, by)
+
+
+_K = list(P.LAYOUT.sample_steps)
+_REST_MAGNET_ROWS = REST_MAGNET.tolist()
+_REST_HANDLE_ROWS = REST_HANDLE.tolist()
+_SPAN = {name: P.LAYOUT.span(name) for name in P.LAYOUT.sampled}
+_BALL_BOX_DIST = P.LAYOUT.span("ball_x", "dist")
+
+
+def _rest_outcome() -> np.ndarray:
+    """The outcome of an episode in which nothing but the arm moves, its hand and gripper
+    values left to fill (they are zero here)."""
+    n = N_STEPS
+    rec = {"hand": np.zeros((1, n, 2)), "gripper": np.zeros((1, n)),
+           "magnets": np.broadcast_to(REST_MAGNET, (1, n, 2, 2)), "ball": BALL_REST[None].copy()}
+    return outcome(**rec)
+
+
+def outcome_one(traj: np.ndarray) -> np.ndarray:
+    """``outcome(**simulate(traj))`` of one command trajectory (1, 50, 4), as (1, 25): the
+    same operations in the same order on the values the outcome reads, so the same bits
+    (the learner's one episode per call, where the batched path's per-call overhead was
+    most of the cost). tests/test_kinematic_rules.py checks that the two paths agree."""
+    global _REST_ROW
+    hand, hand_angle = arm_kinematics(traj[:, :, :3])
+    opened = traj[0, :, 3] >= 0.0
+    # the first step that closes (open at the step before) within reach of a handle at rest
+    t0 = -1
+    closing = np.flatnonzero(opened[:-1] & ~opened[1:]) + 1
+    if closing.size:
+        h = hand[0].tolist()
+        for t in closing.tolist():
+            x, y = h[t]
+            if any(math.sqrt((x - hx) * (x - hx) + (y - hy) * (y - hy)) <= P.GRASP_RADIUS
+                   for hx, hy in _REST_HANDLE_ROWS):
+                t0 = t
+                break
+    if _REST_ROW is None:
+        _REST_ROW = _rest_outcome()
+    out = _REST_ROW.copy()
+    row = out[0]
+    samples = hand[0, _K]
+    row[_SPAN["hand_x"]] = samples[:, 0]
+    row[_SPAN["hand_y"]] = samples[:, 1]
+    row[_SPAN["gripper"]] = np.where(opened[_K], 1.0, -1.0)
+    if t0 >= 0:                       # a grasp: the rules from t0 on (sticks, ball, box)
+        grip = np.where(opened, 1.0, -1.0).tolist()
+        prev = [0.0] + grip[:-1]
+        closing_at = [p == 1.0 and g == -1.0 for p, g in zip(prev, grip)]
+        changed = [g != p for p, g in zip(prev, grip)]
+        rec, ball = _rules_one(h, hand_angle, closing_at, changed, t0)
+        mags = np.array([rec[k - t0] if k >= t0 else _REST_MAGNET_ROWS for k in _K])   # (3, 2, 2)
+        for i, stick in enumerate(("stick1", "stick2")):
+            row[_SPAN[f"{stick}_x"]] = mags[:, i, 0]
+            row[_SPAN[f"{stick}_y"]] = mags[:, i, 1]
+        box, dist = P.box_outcome(np.array([ball]))
+        row[_BALL_BOX_DIST] = [ball[0], ball[1], box[0], dist[0]]
+    return out
+
+
+_REST_ROW: np.ndarray | None = None
 
 
 def outcome(hand, gripper, magnets, ball) -> np.ndarray:
@@ -188,6 +258,8 @@ class KinematicPlanarWorld(World):
         self.clip_commands = bool(clip_commands)
 
     def _execute_batch(self, M: np.ndarray) -> np.ndarray:
+        if M.shape[0] == 1:
+            return outcome_one(checked_commands(M, clip=self.clip_commands))
         rec = simulate(checked_commands(M, clip=self.clip_commands))
         return outcome(rec["hand"], rec["gripper"], rec["magnets"], rec["ball"])
 
