@@ -193,8 +193,12 @@ def test_longer_stick_in_the_mjcf_changes_the_outcome(tmp_path, world):
     np.testing.assert_allclose(a[:, :9], b[:, :9], atol=1e-6)   # the arm barely feels the stick
 
 
-def test_deterministic_and_independent_of_batching(world):
+def test_deterministic_and_independent_of_batching(world, kinematic):
     M = np.random.default_rng(7).uniform(-1, 1, (40, 12))
+    # and episodes that grasp a stick (execute's one-episode path reads the same welds)
+    R = np.random.default_rng(8).uniform(-1, 1, (4000, 12))
+    S = kinematic.execute_batch(R)
+    M = np.concatenate([M, R[(S[:, 9:21] != S[0, 9:21]).any(axis=1)][:12]])
     a = world.execute_batch(M)
     b = world.execute_batch(M)
     assert a.tobytes() == b.tobytes()

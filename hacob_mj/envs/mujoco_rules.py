@@ -206,13 +206,15 @@ class ToolRules:
                 if self.held[i]:
                     self.release(i)
 
-    def idle(self, state: float) -> None:
+    def idle(self, state: float, now: float) -> None:
         """Control steps ran with nothing held, none closing (no rule could act, so
-        ``before_physics`` was not called): only the gripper state moved, to ``state``."""
+        ``before_physics`` was not called): the gripper state moved to ``state``. ``now``
+        is the state of the step whose commands are in ``data.ctrl``; this notes it as
+        ``before_physics`` would (with nothing held, that is all it would do)."""
         if self.n_held:
             raise RuntimeError("idle steps with a stick held: the rules must run at every step")
-        self.gripper_state = float(state)
-        self.closing = False
+        self.gripper_state = float(now)
+        self.closing = state == 1.0 and now == -1.0
 
     def after_physics(self) -> None:
         """After stepping (positions up to date): grasp on closing, then the magnets."""

@@ -17,7 +17,6 @@ inspection; its ``outcome`` is filled by the same ``_sample``/``_final`` code as
 """
 from __future__ import annotations
 
-import contextlib
 import threading
 from pathlib import Path
 
@@ -110,6 +109,9 @@ class MujocoToolWorld(World):
         nphys = N_STEPS * self.substeps
         self._inputs = np.empty((1, nphys, mujoco.mj_stateSize(self.model, _INPUTS)))
         self._warnings = self.data.warning.number            # a live view of the counts
+        # the inputs' command columns as (control step, substep, actuator): a view
+        self._commands_by_step = self._inputs[0, :, :self.model.nu]
+        self._commands_by_step.shape = (N_STEPS, self.substeps, self.model.nu)   # (never a copy)
         self.command_of_actuator = actuator_map(self.model, commands)
         self.n_dmps = int(max(commands.values())) + 1
         if spec.motor_dim != 3 * self.n_dmps:
@@ -119,26 +121,43 @@ class MujocoToolWorld(World):
         if layout is None:
             raise ValueError(f"world {spec.name!r}: a MuJoCo world needs its spec's outcome layout")
         self.sample_steps = layout.sample_steps
+        self._sample_needs = [t in self.sample_steps for t in range(N_STEPS)]
         if self.sample_steps[-1] != N_STEPS - 1:
             raise ValueError(f"sample steps must end with the last step {N_STEPS - 1}; got {self.sample_steps}")
-        # (first index, read) per sampled channel; (index, read) per final value read here
-        self._sampled = [(layout.index(name, 0), self._reader(name, required=True)) for name in layout.sampled]
-        self._finals = [(layout.index(name), read) for name in layout.final
-                        if (read := self._reader(name)) is not None]
+        # per sample k: (flat view of an MjData array, its indices, where they go in the
+        # outcome) for the coordinates of points, and where the gripper state goes
+        flat = {"site_xpos": self.data.site_xpos.reshape(-1), "xpos": self.data.xpos.reshape(-1)}
+        assert all(np.shares_memory(v, getattr(self.data, f)) for f, v in flat.items())
+        reads: dict[str, tuple[list[int], list[int]]] = {}
+        gripper = []
+        for name in layout.sampled:
+            where, first = self._source(name, required=True), layout.index(name, 0)
+            if where == "gripper":
+                gripper.append(first)
+            else:
+                reads.setdefault(where[0], ([], []))[0].append(where[1])
+                reads[where[0]][1].append(first)
+        self._sample_reads = [[(flat[f], np.array(src), np.array(dst) + k) for f, (src, dst) in reads.items()]
+                              for k in range(layout.n_samples)]
+        self._gripper_at = [[first + k for first in gripper] for k in range(layout.n_samples)]
+        # (flat view, index, outcome index) per final value read here
+        self._finals = [(flat[where[0]], where[1], layout.index(name)) for name in layout.final
+                        if (where := self._source(name)) is not None]
 
     # ------------------------------------------------------------------ the outcome
-    def _reader(self, name: str, required: bool = False):
-        """A function returning the current value of outcome channel ``name``, or None
-        for a value ``_finish_batch`` computes (an error for a sampled channel)."""
+    def _source(self, name: str, required: bool = False):
+        """Where outcome channel ``name`` is read: (MjData array, flat index) for a point's
+        coordinate, "gripper" for the rules' gripper state, or None for a value
+        ``_finish_batch`` computes (an error for a sampled channel)."""
         point, axis = OutcomeLayout.split(name)
-        rules, data = self.rules, self.data
-        rows = {"hand": data.site_xpos[rules.gripper_site], "ball": data.xpos[rules.ball_body]}
-        rows.update({f"stick{i + 1}": data.site_xpos[s] for i, s in enumerate(rules.magnet_site)})
+        rules = self.rules
+        rows = {"hand": ("site_xpos", rules.gripper_site), "ball": ("xpos", rules.ball_body)}
+        rows.update({f"stick{i + 1}": ("site_xpos", s) for i, s in enumerate(rules.magnet_site)})
         if axis is not None and point in rows:
-            row = rows[point]          # a view into MjData's array: always the current value
-            return lambda: row[axis]
+            field, row = rows[point]
+            return field, 3 * int(row) + axis
         if name == "gripper":
-            return lambda: rules.gripper_state
+            return "gripper"
         if required:
             raise KeyError(f"world {self.spec.name!r}: no way to read outcome channel {name!r} "
                            f"(points: {', '.join(rows)}, each with _x/_y/_z; and gripper)")
@@ -146,13 +165,15 @@ class MujocoToolWorld(World):
 
     def _sample(self, k: int, out: np.ndarray) -> None:
         """Write sample ``k`` of every sampled channel (positions are those after the step)."""
-        for start, read in self._sampled:
-            out[start + k] = read()
+        for values, src, dst in self._sample_reads[k]:
+            out[dst] = values[src]
+        for i in self._gripper_at[k]:
+            out[i] = self.rules.gripper_state
 
     def _final(self, out: np.ndarray) -> None:
         """Write the final values read from the simulation (the ball)."""
-        for i, read in self._finals:
-            out[i] = read()
+        for values, src, i in self._finals:
+            out[i] = values[src]
 
     def _finish_batch(self, out: np.ndarray) -> None:  # pragma: no cover - abstract
         """Fill the final values computed from the others (box, distance), for (n, d)."""
@@ -180,7 +201,7 @@ class MujocoToolWorld(World):
         or has ``on_step``. The steps from one that needs them to the next run in one
         ``mujoco.rollout`` call (``_advance``): with nothing held, no rule can act before
         that step's physics (``before_physics`` would only note the gripper state, which
-        ``idle`` and ``before_physics`` do after it), so the same ``mj_step`` calls run on
+        ``idle`` does after it), so the same ``mj_step`` calls run on
         the same state, natively instead of one Python call per control step; the bits
         are those of the step-by-step loop. While a stick is held, every step is under
         the rules (a magnet may catch the ball after any of them)."""
@@ -190,11 +211,16 @@ class MujocoToolWorld(World):
         kinematics, before, after = mujoco.mj_kinematics, rules.before_physics, rules.after_physics
         samples = self.sample_steps
         # each step's gripper state by the rules' own test (open: command >= 0)
-        opened = (ctrl_traj[:, rules.gripper_act] >= 0.0).tolist()
-        needs = [True] * N_STEPS if on_step is not None else [
-            t in samples or (t > 0 and opened[t - 1] and not opened[t]) for t in range(N_STEPS)]
+        is_open = ctrl_traj[:, rules.gripper_act] >= 0.0
+        opened = is_open.tolist()
+        if on_step is not None:
+            needs = [True] * N_STEPS
+        else:
+            needs = self._sample_needs.copy()
+            for t in (np.flatnonzero(is_open[:-1] > is_open[1:]) + 1).tolist():   # closing steps
+                needs[t] = True
         controls = self._inputs[0]                                   # one row per physics step
-        controls[:, :model.nu] = np.repeat(ctrl_traj, self.substeps, axis=0)
+        self._commands_by_step[:] = ctrl_traj[:, None, :]
         k = 0
         t = 0
         while t < N_STEPS:
@@ -209,9 +235,8 @@ class MujocoToolWorld(World):
             else:                             # quiet steps t..u-1, then step u, natively
                 u = needs.index(True, t)
                 self._advance(controls, t, u, episode)
-                if u:
-                    rules.idle(1.0 if opened[u - 1] else -1.0)
-                before()                      # nothing held: it only notes step u's gripper state
+                # what before_physics would note for step u, with nothing held
+                rules.idle((1.0 if opened[u - 1] else -1.0) if u else 0.0, 1.0 if opened[u] else -1.0)
             kinematics(model, data)
             after()
             if on_step is not None:
@@ -243,29 +268,37 @@ class MujocoToolWorld(World):
         self._rollout.rollout_.rollout(self._models, self._datas, len(rows), _INPUTS, self._state0, None,
                                        rows[None], None, None, None)
 
-    @contextlib.contextmanager
-    def _exclusive(self):
-        """The world's simulation, for one caller at a time (RuntimeError otherwise)."""
+    def _claim(self) -> None:
+        """The world's simulation, for one caller at a time (RuntimeError otherwise); the
+        caller releases ``self._running``."""
         if not self._running.acquire(blocking=False):
             raise RuntimeError(f"world {self.name!r} is already running an episode (another thread, or "
                                "on_step): a world is one simulation; give each thread its own world")
-        try:
-            yield
-        finally:
-            self._running.release()
+
+    def execute(self, m) -> np.ndarray:
+        """One episode from rest: ``World.execute``'s checks and numbers without the batch
+        bookkeeping around it (the learner's call, once per iteration)."""
+        x = np.asarray(m, dtype=float)
+        if x.shape != (self.motor_dim,) or not np.isfinite(x).all():
+            return super().execute(m)                # says what is wrong
+        out = self._outcomes(self.actuator_commands(np.clip(x, self.spec.motor_low, self.spec.motor_high)[None]))
+        return np.clip(out[0], self.spec.sensory_low, self.spec.sensory_high)
 
     def actuator_commands(self, M: np.ndarray) -> np.ndarray:
         """(n, 50, nu) actuator commands of validated, clipped motor parameters M (n, d)."""
         traj = checked_commands(M, self.n_dmps)                           # (n, 50, n_dmps)
-        return np.ascontiguousarray(traj[:, :, self.command_of_actuator])
+        return traj[:, :, self.command_of_actuator]                       # a new C-ordered array
 
     def _outcomes(self, ctrl: np.ndarray, on_step=None) -> np.ndarray:
         """The episodes of actuator commands ctrl (n, 50, nu), each from rest: their
         outcomes (n, sensory_dim), unclipped."""
         out = np.empty((ctrl.shape[0], self.sensory_dim))
-        with self._exclusive():
+        self._claim()
+        try:
             for e in range(ctrl.shape[0]):
                 self._episode(ctrl[e], out[e], e, on_step)
+        finally:
+            self._running.release()
         self._finish_batch(out)
         return out
 

@@ -24,6 +24,7 @@ from .mujoco_world import MujocoToolWorld
 MODEL_FILE = "planar_tools.xml"
 # actuator name -> index of the command (3 joints + gripper) it receives
 ACTUATOR_COMMANDS = {"joint1": 0, "joint2": 1, "joint3": 2, "gripper": 3, "gripper_right": 3}
+_BOX, _DIST, _BALL = P.LAYOUT.index("box"), P.LAYOUT.index("dist"), P.LAYOUT.span("ball_x", "ball_y")
 
 
 class MujocoPlanarWorld(MujocoToolWorld):
@@ -35,8 +36,7 @@ class MujocoPlanarWorld(MujocoToolWorld):
                          rules, ACTUATOR_COMMANDS)
 
     def _finish_batch(self, out: np.ndarray) -> None:
-        L = P.LAYOUT
-        out[:, L.index("box")], out[:, L.index("dist")] = P.box_outcome(out[:, L.span("ball_x", "ball_y")])
+        out[:, _BOX], out[:, _DIST] = P.box_outcome(out[:, _BALL])
 
     def run_commands(self, cmd, on_step=None) -> dict[str, np.ndarray]:
         """The base records in the plane: ``hand`` (50, 2), ``hand_angle`` (50,) in units
