@@ -123,9 +123,11 @@ def commands(m: np.ndarray, n_dmps: int = N_DMPS, clip: bool = True) -> np.ndarr
     return np.clip(traj, -1.0, 1.0) if clip else traj
 
 
-def checked_commands(params: np.ndarray, n_dmps: int = N_DMPS, clip: bool = True) -> np.ndarray:
+def checked_commands(params: np.ndarray, n_dmps: int = N_DMPS, clip: bool = True,
+                     in_range: bool = False) -> np.ndarray:
     """``commands`` for a world that has already validated its motor parameters (shape
     (n, 3 n_dmps), finite): the same numbers, the DMPs' own [-1, 1] clip included, without
-    checking twice."""
-    traj = _rollout(np.clip(params, -1.0, 1.0), n_dmps)
+    checking twice. ``in_range``: the caller has clipped them to bounds within [-1, 1]
+    already (that clip would change nothing)."""
+    traj = _rollout(params if in_range else np.clip(params, -1.0, 1.0), n_dmps)
     return np.clip(traj, -1.0, 1.0) if clip else traj

@@ -66,3 +66,13 @@ def test_non_finite_raise(value):
     m[3] = value
     with pytest.raises(ValueError, match="finite"):
         dmp.rollout(m)
+
+
+def test_checked_commands_are_the_commands_and_skip_only_a_void_clip():
+    rng = np.random.default_rng(12)
+    M = rng.uniform(-1.5, 1.5, (500, dmp.N_PARAMS))
+    assert dmp.checked_commands(M).tobytes() == dmp.commands(M).tobytes()
+    inside = np.clip(M, -1.0, 1.0)
+    assert dmp.checked_commands(inside, in_range=True).tobytes() == dmp.commands(M).tobytes()
+    # out of range, in_range=True skips a clip that matters: the caller's promise is needed
+    assert dmp.checked_commands(M, in_range=True).tobytes() != dmp.commands(M).tobytes()

@@ -117,6 +117,8 @@ class MujocoToolWorld(World):
         if spec.motor_dim != 3 * self.n_dmps:
             raise ValueError(f"world {spec.name!r}: {self.n_dmps} commanded dimensions need "
                              f"{3 * self.n_dmps} motor parameters, the spec has {spec.motor_dim}")
+        # motor bounds within [-1, 1]: the DMPs' own clip of the clipped parameters is void
+        self._motor_in_range = bool((spec.motor_low >= -1.0).all() and (spec.motor_high <= 1.0).all())
         layout = spec.layout
         if layout is None:
             raise ValueError(f"world {spec.name!r}: a MuJoCo world needs its spec's outcome layout")
@@ -286,7 +288,7 @@ class MujocoToolWorld(World):
 
     def actuator_commands(self, M: np.ndarray) -> np.ndarray:
         """(n, 50, nu) actuator commands of validated, clipped motor parameters M (n, d)."""
-        traj = checked_commands(M, self.n_dmps)                           # (n, 50, n_dmps)
+        traj = checked_commands(M, self.n_dmps, in_range=self._motor_in_range)   # (n, 50, n_dmps)
         return traj[:, :, self.command_of_actuator]                       # a new C-ordered array
 
     def _outcomes(self, ctrl: np.ndarray, on_step=None) -> np.ndarray:
