@@ -45,7 +45,7 @@ from hacob_mj.analysis.behaviour import OBJECT, STICK, behaviour  # noqa: E402
 from hacob_mj.analysis.exploration import exploration  # noqa: E402
 from hacob_mj.analysis.fidelity import fidelity  # noqa: E402
 from hacob_mj.analysis.published import FIG5_MEDIANS  # noqa: E402
-from hacob_mj.envs.kinematic import KinematicPlanarWorld, outcome, simulate  # noqa: E402
+from hacob_mj.envs.kinematic import KinematicPlanarWorld  # noqa: E402
 from hacob_mj.experiment.trial import run_trial  # noqa: E402
 from hacob_mj.reference.authors import load_reference  # noqa: E402
 
@@ -100,9 +100,8 @@ class VariantWorld(KinematicPlanarWorld):
         super().__init__()
         self.variant = variant
 
-    def _execute_batch(self, M: np.ndarray) -> np.ndarray:
-        rec = simulate(commands(M, self.variant))        # M validated and clipped by execute_batch
-        return outcome(rec["hand"], rec["gripper"], rec["magnets"], rec["ball"])
+    def _trajectories(self, M: np.ndarray) -> np.ndarray:
+        return commands(M, self.variant)                 # M validated and clipped by the world
 
 
 WINDOWS = ((1000, 3000), (3000, 5000), (5000, 10000))     # fidelity's first three

@@ -48,7 +48,11 @@ def test_the_variant_world_is_the_kinematic_world_under_the_design_dmp():
     m = np.random.default_rng(5).uniform(-1.2, 1.2, (300, dmp.N_PARAMS))
     ours = envs.load("planar_tools_kinematic").execute_batch(m)
     np.testing.assert_allclose(dv.VariantWorld(dv.VARIANTS["design"]).execute_batch(m), ours, rtol=0, atol=1e-9)
-    assert not np.allclose(dv.VariantWorld(dv.VARIANTS["vendored-2d2ec8a"]).execute_batch(m), ours)
+    other = dv.VariantWorld(dv.VARIANTS["vendored-2d2ec8a"])
+    batch = other.execute_batch(m)
+    assert not np.allclose(batch, ours)
+    # one episode at a time (the learner's call: the world's own one-episode path) too
+    assert np.array([other.execute(x) for x in m[:40]]).tobytes() == batch[:40].tobytes()
 
 
 def test_early_windows_of_a_short_run(monkeypatch, tmp_path):

@@ -6,6 +6,8 @@ clipped input; this class checks shapes and values and clips the outcome to its 
 """
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from ..dmp import check_motor
@@ -31,16 +33,30 @@ class World:
     def motor_dim(self) -> int:
         return self.spec.motor_dim
 
+    @functools.cached_property
+    def _motor_in_range(self) -> bool:
+        """Motor bounds within [-1, 1]: the DMPs' own clip of clipped parameters is void."""
+        return bool((self.spec.motor_low >= -1.0).all() and (self.spec.motor_high <= 1.0).all())
+
     @property
     def sensory_dim(self) -> int:
         return self.spec.sensory_dim
 
     def execute(self, m) -> np.ndarray:
         """One episode from rest: m (motor_dim,) -> s (sensory_dim,)."""
-        if np.ndim(m) != 1:
-            raise ValueError(f"execute takes one motor vector of shape ({self.motor_dim},); "
-                             f"got shape {np.shape(m)} (use execute_batch for several)")
-        return self.execute_batch(np.asarray(m)[None, :])[0]
+        x = np.asarray(m, dtype=float)
+        if x.shape != (self.motor_dim,) or not np.isfinite(x).all():
+            if x.ndim != 1:
+                raise ValueError(f"execute takes one motor vector of shape ({self.motor_dim},); "
+                                 f"got shape {np.shape(m)} (use execute_batch for several)")
+            check_motor(x, self.motor_dim)                 # says what else is wrong
+        raw = self._execute_one(np.clip(x, self.spec.motor_low, self.spec.motor_high))
+        return np.clip(raw, self.spec.sensory_low, self.spec.sensory_high)
+
+    def _execute_one(self, m: np.ndarray) -> np.ndarray:
+        """``_execute_batch`` of one validated, clipped vector (a world may do it cheaper:
+        the learner runs one episode per iteration)."""
+        return self._execute_batch(m[None])[0]
 
     def execute_batch(self, M) -> np.ndarray:
         """Independent episodes, each from rest: M (n, motor_dim) -> S (n, sensory_dim)."""

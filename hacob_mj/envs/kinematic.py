@@ -31,14 +31,20 @@ def arm_kinematics(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
     The hand is the sum of the segments in joint order: ``(l0 c0 + l1 c1) + l2 c2``, as
     numpy's sum over the last axis of three adds them."""
-    angles = 0.5 + np.cumsum(q, axis=-1)
+    hand, angles = _hand(q)
+    return hand, wrap(angles[..., -1])
+
+
+def _hand(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``arm_kinematics``' hand, and the absolute angles of the segments before wrapping."""
+    angles = 0.5 + np.add.accumulate(q, axis=-1)          # np.cumsum's own arithmetic
     rad = np.pi * angles
     l0, l1, l2 = _LENGTHS
     hand = np.empty(q.shape[:-1] + (2,))
     for axis, f in enumerate((np.cos, np.sin)):
         v = f(rad)
         hand[..., axis] = l0 * v[..., 0] + l1 * v[..., 1] + l2 * v[..., 2]
-    return hand, wrap(angles[..., -1])
+    return hand, angles
 
 
 def gripper_state(g: np.ndarray) -> np.ndarray:
@@ -196,7 +202,7 @@ def outcome_one(traj: np.ndarray) -> np.ndarray:
     (the learner's one episode per call, where the batched path's per-call overhead was
     most of the cost). tests/test_kinematic_rules.py checks that the two paths agree."""
     global _REST_ROW
-    hand, hand_angle = arm_kinematics(traj[:, :, :3])
+    hand, angles = _hand(traj[:, :, :3])                  # the hand angle only for a grasp
     opened = traj[0, :, 3] >= 0.0
     # the first step that closes (open at the step before) within reach of a handle at rest
     t0 = -1
@@ -222,7 +228,7 @@ def outcome_one(traj: np.ndarray) -> np.ndarray:
         prev = [0.0] + grip[:-1]
         closing_at = [p == 1.0 and g == -1.0 for p, g in zip(prev, grip)]
         changed = [g != p for p, g in zip(prev, grip)]
-        rec, ball = _rules_one(h, hand_angle, closing_at, changed, t0)
+        rec, ball = _rules_one(h, wrap(angles[..., -1]), closing_at, changed, t0)
         mags = np.array([rec[k - t0] if k >= t0 else _REST_MAGNET_ROWS for k in _K])   # (3, 2, 2)
         for i, stick in enumerate(("stick1", "stick2")):
             row[_SPAN[f"{stick}_x"]] = mags[:, i, 0]
@@ -257,10 +263,17 @@ class KinematicPlanarWorld(World):
         self.spec = P.planar_spec(name)
         self.clip_commands = bool(clip_commands)
 
+    def _trajectories(self, M: np.ndarray) -> np.ndarray:
+        """The (n, 50, 4) commands of validated, clipped motor parameters M (n, 12)."""
+        return checked_commands(M, clip=self.clip_commands, in_range=self._motor_in_range)
+
+    def _execute_one(self, m: np.ndarray) -> np.ndarray:
+        return outcome_one(self._trajectories(m[None]))[0]
+
     def _execute_batch(self, M: np.ndarray) -> np.ndarray:
         if M.shape[0] == 1:
-            return outcome_one(checked_commands(M, clip=self.clip_commands))
-        rec = simulate(checked_commands(M, clip=self.clip_commands))
+            return outcome_one(self._trajectories(M))
+        rec = simulate(self._trajectories(M))
         return outcome(rec["hand"], rec["gripper"], rec["magnets"], rec["ball"])
 
     def simulate_trajectory(self, traj: np.ndarray) -> dict[str, np.ndarray]:

@@ -117,8 +117,6 @@ class MujocoToolWorld(World):
         if spec.motor_dim != 3 * self.n_dmps:
             raise ValueError(f"world {spec.name!r}: {self.n_dmps} commanded dimensions need "
                              f"{3 * self.n_dmps} motor parameters, the spec has {spec.motor_dim}")
-        # motor bounds within [-1, 1]: the DMPs' own clip of the clipped parameters is void
-        self._motor_in_range = bool((spec.motor_low >= -1.0).all() and (spec.motor_high <= 1.0).all())
         layout = spec.layout
         if layout is None:
             raise ValueError(f"world {spec.name!r}: a MuJoCo world needs its spec's outcome layout")
@@ -277,14 +275,8 @@ class MujocoToolWorld(World):
             raise RuntimeError(f"world {self.name!r} is already running an episode (another thread, or "
                                "on_step): a world is one simulation; give each thread its own world")
 
-    def execute(self, m) -> np.ndarray:
-        """One episode from rest: ``World.execute``'s checks and numbers without the batch
-        bookkeeping around it (the learner's call, once per iteration)."""
-        x = np.asarray(m, dtype=float)
-        if x.shape != (self.motor_dim,) or not np.isfinite(x).all():
-            return super().execute(m)                # says what is wrong
-        out = self._outcomes(self.actuator_commands(np.clip(x, self.spec.motor_low, self.spec.motor_high)[None]))
-        return np.clip(out[0], self.spec.sensory_low, self.spec.sensory_high)
+    def _execute_one(self, m: np.ndarray) -> np.ndarray:
+        return self._outcomes(self.actuator_commands(m[None]))[0]
 
     def actuator_commands(self, M: np.ndarray) -> np.ndarray:
         """(n, 50, nu) actuator commands of validated, clipped motor parameters M (n, d)."""
