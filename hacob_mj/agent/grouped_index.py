@@ -122,10 +122,13 @@ class GroupedIndex(StoredPoints):
             approx *= -2.0
             approx += group.sq[:k]
             offset = float(xs @ xs) + c
-            m = float(approx.min()) + offset
+            low = approx.min()
+            m = float(low) + offset
             if m < best:
                 best = m
-            scanned.append((group, approx, offset))
+            scanned.append((group, approx, offset, low))
         limit = best + 2.0 * bound + _REL * max(best, 0.0)
+        # a group whose least value is above its limit has no candidate (the same float32
+        # comparison as the array's): no pass over it
         return np.concatenate([group.ids[: group.n][approx <= limit - offset]
-                               for group, approx, offset in scanned])
+                               for group, approx, offset, low in scanned if low <= limit - offset])
