@@ -292,3 +292,42 @@ def test_magnets_checked_in_order_and_ball_stays_caught(world):
     # linearised correction then trails by a few 1e-3; held sticks (fidelity test) do not
     np.testing.assert_allclose(data.xpos[rules.ball_body], data.site_xpos[rules.magnet_site[0]], atol=5e-3)
     assert np.linalg.norm(data.xpos[rules.ball_body] - ball) > 0.1
+
+
+def test_an_episode_depends_on_nothing_before_it(kinematic):
+    """``execute`` starts its first rollout from the state at rest without resetting the
+    data; whatever the simulation held before (a caught ball and its weld on, the
+    constraint stage on, velocities, an episode that failed with warnings, an episode
+    stepped with on_step), the next episode gives a fresh world's bytes."""
+    from hacob_mj.envs.mujoco_rules import translate_body
+    R = np.random.default_rng(8).uniform(-1, 1, (4000, 12))
+    S = kinematic.execute_batch(R)
+    M = np.concatenate([R[:3], R[(S[:, 9:21] != S[0, 9:21]).any(axis=1)][:3]])
+    expected = [MujocoPlanarWorld().execute(m).tobytes() for m in M]
+    world = MujocoPlanarWorld()
+
+    def catch_and_push():
+        rules, model, data = world.rules, world.model, world.data
+        world.reset()
+        ball = data.xpos[rules.ball_body].copy()
+        translate_body(model, data, rules.stick_body[0], ball - data.site_xpos[rules.magnet_site[0]])
+        rules.held, rules.n_held = [True, False], 1
+        mujoco.mj_kinematics(model, data)
+        rules.after_physics()
+        assert rules.caught_by == 0 and not model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
+        data.qvel[rules.stick_dofs[0][0]] = 5.0
+        mujoco.mj_step(model, data, world.substeps)
+
+    def fail():
+        timestep = world.model.opt.timestep
+        world.model.opt.timestep = 10 * timestep
+        try:
+            with pytest.raises(SimulationError):
+                world.execute(M[3])
+        finally:
+            world.model.opt.timestep = timestep
+
+    for before in (catch_and_push, fail, lambda: world.run_episode(M[4]), lambda: world.execute(M[5])):
+        for m, want in zip(M, expected):
+            before()
+            assert world.execute(m).tobytes() == want

@@ -201,7 +201,6 @@ def outcome_one(traj: np.ndarray) -> np.ndarray:
     same operations in the same order on the values the outcome reads, so the same bits
     (the learner's one episode per call, where the batched path's per-call overhead was
     most of the cost). tests/test_kinematic_rules.py checks that the two paths agree."""
-    global _REST_ROW
     hand, angles = _hand(traj[:, :, :3])                  # the hand angle only for a grasp
     opened = traj[0, :, 3] >= 0.0
     # the first step that closes (open at the step before) within reach of a handle at rest
@@ -215,8 +214,6 @@ def outcome_one(traj: np.ndarray) -> np.ndarray:
                    for hx, hy in _REST_HANDLE_ROWS):
                 t0 = t
                 break
-    if _REST_ROW is None:
-        _REST_ROW = _rest_outcome()
     out = _REST_ROW.copy()
     row = out[0]
     samples = hand[0, _K]
@@ -238,9 +235,6 @@ def outcome_one(traj: np.ndarray) -> np.ndarray:
     return out
 
 
-_REST_ROW: np.ndarray | None = None
-
-
 def outcome(hand, gripper, magnets, ball) -> np.ndarray:
     """The 25-value outcome (before clipping) from per-step records, in ``P.LAYOUT``."""
     L = P.LAYOUT
@@ -253,6 +247,9 @@ def outcome(hand, gripper, magnets, ball) -> np.ndarray:
         point, axis = L.split(name)
         values[name] = scalars[name] if axis is None else points[point][..., axis]
     return L.assemble(values)
+
+
+_REST_ROW = _rest_outcome()
 
 
 class KinematicPlanarWorld(World):

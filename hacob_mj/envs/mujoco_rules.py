@@ -159,7 +159,10 @@ class ToolRules:
         # the constraint stage: off while no weld is on, if nothing else can constrain
         # (set switch_constraints False before a reset to keep it on: same bits, slower)
         self._flags = int(model.opt.disableflags)
+        self._touched = True                 # reset() rewrites welds, eq_data and that flag
         self.switch_constraints = welds_only_constraints(model, self.welds)
+        # welds the MJCF declares on: a reset must switch them off every time
+        self._welds_start_on = bool(model.eq_active0[self.welds].any())
         self._grasp_r = config.grasp_radius
         self._magnet_r = config.magnet_radius
         self._n = n
@@ -185,10 +188,13 @@ class ToolRules:
     # ---------------------------------------------------------------- episode state
     def reset(self) -> None:
         """Episode start: all welds off (with the MJCF's eq_data), gripper state 0,
-        nothing held, ball free."""
-        self.data.eq_active[self.welds] = 0
-        self.model.eq_data[self.welds] = self._eq_data0
-        self._constraints(False)
+        nothing held, ball free. (Welds, eq_data and the constraint flag are rewritten
+        only if a weld was switched on since the last reset: only the rules touch them.)"""
+        if self._touched or self._welds_start_on:
+            self.data.eq_active[self.welds] = 0
+            self.model.eq_data[self.welds] = self._eq_data0
+            self._constraints(False)
+            self._touched = False
         self.gripper_state = 0.0
         self.closing = False
         self.held = [False] * self._n
@@ -299,12 +305,24 @@ class ToolRules:
     def _activate(self, eq: int) -> None:
         """Weld on, holding the two bodies in their current relative pose."""
         set_weld_to_current_pose(self.model, self.data, eq)
+        self._touched = True
         self.data.eq_active[eq] = 1
         self._constraints(True)
 
+    @property
+    def switch_constraints(self) -> bool:
+        """Whether the constraint stage is switched off while no weld is on (applied from
+        the next reset)."""
+        return self._switch
+
+    @switch_constraints.setter
+    def switch_constraints(self, value: bool) -> None:
+        self._switch = bool(value)
+        self._touched = True
+
     def _constraints(self, on: bool) -> None:
         """The constraint stage on (a weld is on) or off (none is; if ``switch_constraints``)."""
-        off = not on and self.switch_constraints
+        off = not on and self._switch
         self.model.opt.disableflags = self._flags | _CONSTRAINT if off else self._flags
 
 

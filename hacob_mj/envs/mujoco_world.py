@@ -71,7 +71,7 @@ def check_warnings(data: mujoco.MjData, episode: int) -> None:
     shows. Non-finite values left in the state are checked too.
     """
     counts = data.warning.number
-    if counts.any():
+    if np.count_nonzero(counts):
         w = int(np.flatnonzero(counts)[0])
         raise SimulationError(
             f"episode {episode}: MuJoCo warning {mujoco.mjtWarning(w).name} ({int(counts[w])} times, "
@@ -98,6 +98,11 @@ class MujocoToolWorld(World):
         self.rules = rules_class(self.model, self.data, rules)
         self.substeps = substeps_of(self.model)
         self.reset()
+        # the state at rest, where every episode starts (reset() has just put it there),
+        # and whether the model has user data (not part of what a rollout sets)
+        self._rest = np.empty(mujoco.mj_stateSize(self.model, _FULLPHYSICS))
+        mujoco.mj_getState(self.model, self.data, self._rest, _FULLPHYSICS)
+        self._keeps_userdata = self.model.nuserdata > 0
         check_model(self.model, self.data, self.rules, str(self.xml_path))
         self._running = threading.Lock()     # one episode at a time: the world is one simulation
         # quiet stretches run as mujoco.rollout calls on this very MjData (no thread pool),
@@ -127,7 +132,8 @@ class MujocoToolWorld(World):
         # per sample k: (flat view of an MjData array, its indices, where they go in the
         # outcome) for the coordinates of points, and where the gripper state goes
         flat = {"site_xpos": self.data.site_xpos.reshape(-1), "xpos": self.data.xpos.reshape(-1)}
-        assert all(np.shares_memory(v, getattr(self.data, f)) for f, v in flat.items())
+        if not all(np.shares_memory(v, getattr(self.data, f)) for f, v in flat.items()):
+            raise RuntimeError("MjData's position arrays are not contiguous: the outcome would be read from copies")
         reads: dict[str, tuple[list[int], list[int]]] = {}
         gripper = []
         for name in layout.sampled:
@@ -206,8 +212,6 @@ class MujocoToolWorld(World):
         are those of the step-by-step loop. While a stick is held, every step is under
         the rules (a magnet may catch the ball after any of them)."""
         model, data, rules = self.model, self.data, self.rules
-        mujoco.mj_resetData(model, data)
-        rules.reset()
         kinematics, before, after = mujoco.mj_kinematics, rules.before_physics, rules.after_physics
         samples = self.sample_steps
         # each step's gripper state by the rules' own test (open: command >= 0)
@@ -219,6 +223,15 @@ class MujocoToolWorld(World):
             needs = self._sample_needs.copy()
             for t in (np.flatnonzero(is_open[:-1] > is_open[1:]) + 1).tolist():   # closing steps
                 needs[t] = True
+        # an episode that starts with a rollout needs no reset: a rollout sets every input
+        # and the whole state it starts from (MuJoCo's integration state: the physics
+        # state, controls, applied forces, mocap, welds, warm start), and the state at
+        # rest is known. One that starts with a single step (a sample or on_step at step
+        # 0) is reset first.
+        fresh = not needs[0] and not self._keeps_userdata
+        if not fresh:
+            mujoco.mj_resetData(model, data)
+        rules.reset()
         controls = self._inputs[0]                                   # one row per physics step
         self._commands_by_step[:] = ctrl_traj[:, None, :]
         k = 0
@@ -234,7 +247,8 @@ class MujocoToolWorld(World):
                     continue                  # just released, nothing to look at
             else:                             # quiet steps t..u-1, then step u, natively
                 u = needs.index(True, t)
-                self._advance(controls, t, u, episode)
+                self._advance(controls, t, u, episode, fresh)
+                fresh = False
                 # what before_physics would note for step u, with nothing held
                 rules.idle((1.0 if opened[u - 1] else -1.0) if u else 0.0, 1.0 if opened[u] else -1.0)
             kinematics(model, data)
@@ -248,21 +262,25 @@ class MujocoToolWorld(World):
         self._final(out)
         check_warnings(data, episode)
 
-    def _advance(self, controls: np.ndarray, t: int, u: int, episode: int) -> None:
+    def _advance(self, controls: np.ndarray, t: int, u: int, episode: int, fresh: bool = False) -> None:
         """Control steps t..u (inclusive) from the current state: one ``mj_step`` call for
         one step, else one ``mujoco.rollout`` call, given the welds as they are (which
         welds are on is an input to a rollout, not part of the state it starts from). A
         rollout clears MuJoCo's warning counts first, so they are checked before it; its
-        own are checked before the next one or at the end of the episode."""
+        own are checked before the next one or at the end of the episode. ``fresh``: the
+        episode's first rollout, from the state at rest whatever the data holds."""
         nsub = self.substeps
         if u == t:
             self.data.ctrl[:] = controls[t * nsub, :self.model.nu]
             mujoco.mj_step(self.model, self.data, nsub)
             return
         model, data = self.model, self.data
-        if self._warnings.any():             # the counts since the last rollout, which a
-            check_warnings(data, episode)    # rollout clears; its own: at the next check
-        mujoco.mj_getState(model, data, self._state0[0], _FULLPHYSICS)
+        if fresh:                            # the episode's start: the state at rest
+            self._state0[0] = self._rest
+        else:
+            if np.count_nonzero(self._warnings):     # the counts since the last rollout, which
+                check_warnings(data, episode)        # a rollout clears; its own: at the next check
+            mujoco.mj_getState(model, data, self._state0[0], _FULLPHYSICS)
         rows = controls[t * nsub:(u + 1) * nsub]
         rows[:, model.nu:] = data.eq_active
         self._rollout.rollout_.rollout(self._models, self._datas, len(rows), _INPUTS, self._state0, None,
