@@ -123,11 +123,18 @@ def commands(m: np.ndarray, n_dmps: int = N_DMPS, clip: bool = True) -> np.ndarr
     return np.clip(traj, -1.0, 1.0) if clip else traj
 
 
-def checked_commands(params: np.ndarray, n_dmps: int = N_DMPS, clip: bool = True,
-                     in_range: bool = False) -> np.ndarray:
+def check_bounds(low, high, world: str) -> None:
+    """A DMP world's motor bounds must lie within the DMPs' parameters' [-1, 1]: the world
+    clips to its bounds (``World.execute``), which is then the DMPs' own clip too, and
+    ``checked_commands`` need not clip again."""
+    if not ((np.asarray(low) >= -1.0).all() and (np.asarray(high) <= 1.0).all()):
+        raise ValueError(f"world {world!r}: DMP motor bounds must lie within [-1, 1]; "
+                         f"got {np.min(low)} .. {np.max(high)}")
+
+
+def checked_commands(params: np.ndarray, n_dmps: int = N_DMPS, clip: bool = True) -> np.ndarray:
     """``commands`` for a world that has already validated its motor parameters (shape
-    (n, 3 n_dmps), finite): the same numbers, the DMPs' own [-1, 1] clip included, without
-    checking twice. ``in_range``: the caller has clipped them to bounds within [-1, 1]
-    already (that clip would change nothing)."""
-    traj = _rollout(params if in_range else np.clip(params, -1.0, 1.0), n_dmps)
+    (n, 3 n_dmps), finite) and clipped them to bounds ``check_bounds`` accepted: the same
+    numbers without checking or clipping them twice."""
+    traj = _rollout(params, n_dmps)
     return np.clip(traj, -1.0, 1.0) if clip else traj

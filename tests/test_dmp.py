@@ -68,11 +68,13 @@ def test_non_finite_raise(value):
         dmp.rollout(m)
 
 
-def test_checked_commands_are_the_commands_and_skip_only_a_void_clip():
+def test_checked_commands_are_the_commands_of_parameters_within_bounds():
     rng = np.random.default_rng(12)
     M = rng.uniform(-1.5, 1.5, (500, dmp.N_PARAMS))
-    assert dmp.checked_commands(M).tobytes() == dmp.commands(M).tobytes()
     inside = np.clip(M, -1.0, 1.0)
-    assert dmp.checked_commands(inside, in_range=True).tobytes() == dmp.commands(M).tobytes()
-    # out of range, in_range=True skips a clip that matters: the caller's promise is needed
-    assert dmp.checked_commands(M, in_range=True).tobytes() != dmp.commands(M).tobytes()
+    assert dmp.checked_commands(inside).tobytes() == dmp.commands(M).tobytes()
+    # out of range they are not clipped again: the world's bounds must be within [-1, 1]
+    assert dmp.checked_commands(M).tobytes() != dmp.commands(M).tobytes()
+    dmp.check_bounds(-np.ones(3), np.ones(3), "w")
+    with pytest.raises(ValueError, match=r"'wide'.*within \[-1, 1\]"):
+        dmp.check_bounds(-np.ones(3), np.full(3, 1.5), "wide")

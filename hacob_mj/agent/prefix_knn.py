@@ -131,8 +131,7 @@ def _block(points, stored, js, k, p_max, products, masks) -> np.ndarray:
     lim2 = limit(np.partition(padded, k - 1, axis=1)[:, k - 1].astype(float))
     near = approx <= lim2[rows]
     rows, cols = rows[near], cols[near]
-    diff = points[cols] - x[rows]
-    dist = np.add.reduce(diff * diff, axis=1)             # sqdist's arithmetic, row by row
+    dist = sqdist(points[cols], x[rows])                  # each row against its own query
     order = np.lexsort((cols, dist, rows))
     rows, cols = rows[order], cols[order]
     counts = np.bincount(rows, minlength=B)

@@ -6,8 +6,6 @@ clipped input; this class checks shapes and values and clips the outcome to its 
 """
 from __future__ import annotations
 
-import functools
-
 import numpy as np
 
 from ..dmp import check_motor
@@ -32,11 +30,6 @@ class World:
     @property
     def motor_dim(self) -> int:
         return self.spec.motor_dim
-
-    @functools.cached_property
-    def _motor_in_range(self) -> bool:
-        """Motor bounds within [-1, 1]: the DMPs' own clip of clipped parameters is void."""
-        return bool((self.spec.motor_low >= -1.0).all() and (self.spec.motor_high <= 1.0).all())
 
     @property
     def sensory_dim(self) -> int:

@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 
-from ..dmp import N_STEPS, checked_commands
+from ..dmp import N_STEPS, check_bounds, checked_commands
 from . import planar_spec as P
 from .base import World
 
@@ -221,10 +221,9 @@ def outcome_one(traj: np.ndarray) -> np.ndarray:
     row[_SPAN["hand_y"]] = samples[:, 1]
     row[_SPAN["gripper"]] = np.where(opened[_K], 1.0, -1.0)
     if t0 >= 0:                       # a grasp: the rules from t0 on (sticks, ball, box)
-        grip = np.where(opened, 1.0, -1.0).tolist()
-        prev = [0.0] + grip[:-1]
-        closing_at = [p == 1.0 and g == -1.0 for p, g in zip(prev, grip)]
-        changed = [g != p for p, g in zip(prev, grip)]
+        o = opened.tolist()                   # step 0 changes from 0 and closes nothing
+        closing_at = [False] + [a and not b for a, b in zip(o, o[1:])]
+        changed = [True] + [a != b for a, b in zip(o, o[1:])]
         rec, ball = _rules_one(h, wrap(angles[..., -1]), closing_at, changed, t0)
         mags = np.array([rec[k - t0] if k >= t0 else _REST_MAGNET_ROWS for k in _K])   # (3, 2, 2)
         for i, stick in enumerate(("stick1", "stick2")):
@@ -258,18 +257,17 @@ class KinematicPlanarWorld(World):
 
     def __init__(self, name: str = "planar_tools_kinematic", clip_commands: bool = True):
         self.spec = P.planar_spec(name)
+        check_bounds(self.spec.motor_low, self.spec.motor_high, name)
         self.clip_commands = bool(clip_commands)
 
     def _trajectories(self, M: np.ndarray) -> np.ndarray:
         """The (n, 50, 4) commands of validated, clipped motor parameters M (n, 12)."""
-        return checked_commands(M, clip=self.clip_commands, in_range=self._motor_in_range)
+        return checked_commands(M, clip=self.clip_commands)
 
     def _execute_one(self, m: np.ndarray) -> np.ndarray:
         return outcome_one(self._trajectories(m[None]))[0]
 
     def _execute_batch(self, M: np.ndarray) -> np.ndarray:
-        if M.shape[0] == 1:
-            return outcome_one(self._trajectories(M))
         rec = simulate(self._trajectories(M))
         return outcome(rec["hand"], rec["gripper"], rec["magnets"], rec["ball"])
 

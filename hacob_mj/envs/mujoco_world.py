@@ -24,7 +24,7 @@ import mujoco
 import mujoco.rollout
 import numpy as np
 
-from ..dmp import N_STEPS, check_motor, checked_commands, commands as dmp_commands
+from ..dmp import N_STEPS, check_bounds, check_motor, checked_commands, commands as dmp_commands
 from .base import SimulationError, World
 from .deadbeat import check_model
 from .layout import OutcomeLayout
@@ -119,6 +119,7 @@ class MujocoToolWorld(World):
         self._commands_by_step.shape = (N_STEPS, self.substeps, self.model.nu)   # (never a copy)
         self.command_of_actuator = actuator_map(self.model, commands)
         self.n_dmps = int(max(commands.values())) + 1
+        check_bounds(spec.motor_low, spec.motor_high, spec.name)
         if spec.motor_dim != 3 * self.n_dmps:
             raise ValueError(f"world {spec.name!r}: {self.n_dmps} commanded dimensions need "
                              f"{3 * self.n_dmps} motor parameters, the spec has {spec.motor_dim}")
@@ -298,7 +299,7 @@ class MujocoToolWorld(World):
 
     def actuator_commands(self, M: np.ndarray) -> np.ndarray:
         """(n, 50, nu) actuator commands of validated, clipped motor parameters M (n, d)."""
-        traj = checked_commands(M, self.n_dmps, in_range=self._motor_in_range)   # (n, 50, n_dmps)
+        traj = checked_commands(M, self.n_dmps)                           # (n, 50, n_dmps)
         return traj[:, :, self.command_of_actuator]                       # a new C-ordered array
 
     def _outcomes(self, ctrl: np.ndarray, on_step=None) -> np.ndarray:
