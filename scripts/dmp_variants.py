@@ -1,31 +1,24 @@
-"""Random motor babbling under the DMP variants found in public copies of ``pydmps``,
-against the authors' random-babbling numbers (docs/authors-data.md, "Random babbling").
+"""Random motor babbling under each DMP parameter set, against the authors' random-babbling
+numbers (docs/authors-data.md, "Random babbling").
 
-    .venv/bin/python scripts/dmp_variants.py [--episodes 600000] [--seed 0] [--out DIR]
+    .venv/bin/python scripts/dmp_variants.py [--episodes 1000000] [--seed 0] [--out DIR]
     .venv/bin/python scripts/dmp_variants.py --early H-P-AMB,F-RGB --seeds 8 [--out DIR]
 
-DESIGN.md section 3 fixes the world's DMP, and the world keeps it. The 2016 code used
-Forestier's ``pydmps`` fork at a commit the stored copies do not hold, so its DMP is not
-known for certain. This measures what each variant gives, on the kinematic world's rules
-with clipped commands, in blocks of 100 000 random episodes (one F-RmB trial each):
-'stick' and 'object' shares against the authors' exact mean curves
-(``hacob_mj/reference/authors.npz``), and the exploration of each block (median over
-blocks) against the paper's Fig. 5 values that the project has (``published.py``).
+The 2016 code used Forestier's ``pydmps`` fork at a commit no stored copy holds, so its DMP
+is not known for certain; ``hacob_mj.dmp`` has the three candidates as named sets
+(``forestier2017``, the default, ``pydmps2014`` and ``explauto2016``; docs/model.md). This
+measures what each gives on the kinematic world's rules with clipped commands, in blocks
+of 100 000 random episodes (one F-RmB trial each): 'stick' and 'object' shares against the
+authors' exact mean curves (``hacob_mj/reference/authors.npz``), and the exploration of
+each block (median over blocks) against the paper's Fig. 5 values (``published.py``).
 
-A variant is (centres, widths, forcing). The centres are x values spaced evenly from
-``first`` to ``last`` (c = -ln x); the widths are ``B^1.5 / c`` ("B15") or
-``8 B^2 / c^1.5`` ("8B2"); the forcing term is scaled by (goal - y0) or not:
-- ``design``: DESIGN.md section 3, as ``hacob_mj.dmp`` rolls it out;
-- ``vendored-75b80b7``: explauto's copy of pydmps (``explauto/models/pydmps/
-  dmp_discrete.py``, commit 75b80b7): centres 0.4-0.8, B15 widths, forcing not scaled;
-- ``vendored-2d2ec8a``: the same file at commit 2d2ec8a, its branch for 2 basis functions:
-  centres 0.5-0.8, 8B2 widths, forcing not scaled;
-- ``2d2ec8a-scaled``: that one with the forcing scaled, to tell its two changes apart.
+One more variant, ``forestier2017-scaled``, is not a world's set: forestier2017's basis
+functions with the forcing scaled by (goal - y0), to tell that set's two changes apart.
 
 ``--early CONDITIONS`` runs learners instead: seeds 0..n-1 of each condition for 10 000
-iterations on the kinematic rules driven by each variant's DMP, each variant's trials
-compared with the authors' by ``hacob-mj fidelity`` (its files in ``--out/<variant>``),
-and prints their mean 'stick' and 'object' shares in its first three windows.
+iterations on the kinematic world of each set, each set's trials compared with the
+authors' by ``hacob-mj fidelity`` (its files in ``--out/<variant>``), and prints their mean
+'stick' and 'object' shares in its first three windows.
 """
 from __future__ import annotations
 
@@ -33,7 +26,7 @@ import argparse
 import json
 import sys
 import tempfile
-from dataclasses import dataclass
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -52,56 +45,18 @@ from hacob_mj.reference.authors import load_reference  # noqa: E402
 BLOCK = 100_000          # episodes of one F-RmB trial
 CHUNK = 20_000           # episodes rolled out at once
 
-
-@dataclass(frozen=True)
-class Variant:
-    first: float
-    last: float
-    widths: str          # "B15" or "8B2"
-    scaled: bool         # forcing term times (goal - y0)
-
-    def basis(self) -> tuple[np.ndarray, np.ndarray]:
-        c = -np.log(np.linspace(self.first, self.last, dmp.N_BFS))
-        if self.widths == "B15":
-            h = dmp.N_BFS ** 1.5 / c
-        elif self.widths == "8B2":
-            h = 8.0 * dmp.N_BFS ** 2 / c ** 1.5
-        else:
-            raise ValueError(f"unknown width rule {self.widths!r}")
-        return c, h
+VARIANTS = {**dmp.DMP_SETS,
+            "forestier2017-scaled": replace(dmp.DMP_SETS["forestier2017"], name="forestier2017-scaled",
+                                            scaled=True)}
 
 
-VARIANTS = {
-    "design": Variant(np.exp(-1.0), 1.05 - np.exp(-1.0), "B15", True),
-    "vendored-75b80b7": Variant(0.4, 0.8, "B15", False),
-    "vendored-2d2ec8a": Variant(0.5, 0.8, "8B2", False),
-    "2d2ec8a-scaled": Variant(0.5, 0.8, "8B2", True),
-}
-
-
-def commands(m: np.ndarray, v: Variant) -> np.ndarray:
-    """The clipped per-step commands (n, 50, 4) of parameters ``m`` (n, 12) in [-1, 1]:
-    the world's own transformation system (``dmp.integrate``) under the variant's forcing."""
-    c, h = v.basis()
-    psi = np.exp(-h * (dmp.PHASE[:, None] - c) ** 2)                  # (50, B)
-    n = m.shape[0]
-    w = dmp.WEIGHT_SCALE * m[:, : dmp.N_DMPS * dmp.N_BFS].reshape(n, dmp.N_DMPS, dmp.N_BFS)
-    goal = m[:, dmp.N_DMPS * dmp.N_BFS:]
-    forcing = dmp.PHASE[:, None, None] * np.einsum("tb,ndb->tnd", psi, w) / psi.sum(axis=1)[:, None, None]
-    if v.scaled:
-        forcing = forcing * goal
-    return np.clip(dmp.integrate(goal, forcing), -1.0, 1.0).transpose(1, 0, 2)
-
-
-class VariantWorld(KinematicPlanarWorld):
-    """The kinematic world's rules driven by a variant's DMP (not a registered world)."""
-
-    def __init__(self, variant: Variant):
-        super().__init__()
-        self.variant = variant
-
-    def _trajectories(self, M: np.ndarray) -> np.ndarray:
-        return commands(M, self.variant)                 # M validated and clipped by the world
+def variant_world(name: str) -> KinematicPlanarWorld:
+    """The kinematic world driven by variant ``name`` (a registered world for the library's
+    sets: ``planar_tools_kinematic`` and its ``_<set>`` names)."""
+    if name in dmp.DMP_SETS:
+        from hacob_mj import envs
+        return envs.load(envs.dmp_world_name("planar_tools_kinematic", name))
+    return KinematicPlanarWorld(name=f"planar_tools_kinematic_{name}", dmp=VARIANTS[name])
 
 
 WINDOWS = ((1000, 3000), (3000, 5000), (5000, 10000))     # fidelity's first three
@@ -114,7 +69,7 @@ def early(names, conditions, seeds: int, out: Path) -> tuple[str, dict]:
     (which also writes its fidelity.md, .json and figures into each variant's folder)."""
     results = {}
     for name in names:
-        world = VariantWorld(VARIANTS[name])
+        world = variant_world(name)
         for c in conditions:
             for seed in range(seeds):
                 run_trial(world, c, EARLY_ITERATIONS, seed).save(out / name / c / f"trial-{seed}.npz")
@@ -136,9 +91,9 @@ def early(names, conditions, seeds: int, out: Path) -> tuple[str, dict]:
     return "\n".join(lines) + "\n", results
 
 
-def measure(v: Variant, episodes: int, seed: int) -> dict:
+def measure(name: str, episodes: int, seed: int) -> dict:
     """Shares and per-block exploration of ``episodes`` random episodes (a multiple of BLOCK)."""
-    world = VariantWorld(v)
+    world = variant_world(name)
     spec = world.spec
     rng = np.random.default_rng(seed)
     counts = np.zeros(3, dtype=np.int64)
@@ -158,7 +113,7 @@ def measure(v: Variant, episodes: int, seed: int) -> dict:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--episodes", type=int, default=600_000, help=f"a multiple of {BLOCK}")
+    ap.add_argument("--episodes", type=int, default=1_000_000, help=f"a multiple of {BLOCK}")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--variants", default=",".join(VARIANTS), help="comma-separated names")
     ap.add_argument("--out", type=Path, default=None, help="folder for dmp_variants.md and .json")
@@ -190,7 +145,7 @@ def main(argv=None) -> int:
     paper = {k: FIG5_MEDIANS[k]["F-RmB"] for k in ("stick_1", "stick_2", "object", "box_authors")}
     results = {}
     for name in names:
-        results[name] = measure(VARIANTS[name], a.episodes, a.seed)
+        results[name] = measure(name, a.episodes, a.seed)
         r = results[name]
         print(f"{name}: stick {r['share']['stick']:.3f} ± {r['se']['stick']:.3f} %, "
               f"object {r['share']['object']:.4f} ± {r['se']['object']:.4f} %, cells {r['cells']}", flush=True)

@@ -33,9 +33,9 @@ def motor_sets():
             search = envs.load("planar_tools_kinematic" if planar else world)
             rule, dim = search.spec.behaviour, search.motor_dim
             rng = np.random.default_rng(11)
-            M = rng.uniform(-1, 1, (4000 if planar else 1500, dim))
+            M = rng.uniform(-1, 1, (4000 if planar else 6000, dim))
             stick = M[behaviour(search.execute_batch(M), rule) == STICK]
-            k = 40 if planar else 20
+            k = 40
             near = np.clip(np.repeat(stick, k, axis=0) + rng.normal(0, 0.1, (len(stick) * k, dim)), -1, 1)
             moved = near[behaviour(search.execute_batch(near), rule) == OBJECT]
             assert len(stick) and len(moved), f"the search found no stick or ball episode in {world}"

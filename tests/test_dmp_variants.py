@@ -1,37 +1,35 @@
-"""scripts/dmp_variants.py: its 'design' variant is the world's own DMP, and the other
-variants really differ from it (the comparison in docs/authors-data.md rests on both)."""
+"""scripts/dmp_variants.py: its variants are the library's DMP sets (their registered
+worlds), plus one diagnostic built from forestier2017 (the comparison in
+docs/authors-data.md rests on both)."""
 import numpy as np
 import pytest
 
-from hacob_mj import dmp
+from hacob_mj import dmp, envs
 from scripts_path import load_script
 
 dv = load_script("dmp_variants")
 
 
-def test_the_design_variant_is_the_worlds_dmp():
-    m = np.random.default_rng(3).uniform(-1, 1, (500, dmp.N_PARAMS))
-    np.testing.assert_allclose(dv.commands(m, dv.VARIANTS["design"]), dmp.commands(m), rtol=0, atol=1e-12)
+def test_the_variants_are_the_librarys_sets():
+    for name, s in dmp.DMP_SETS.items():
+        assert dv.VARIANTS[name] is s
+        world = dv.variant_world(name)
+        assert world.spec.name == envs.dmp_world_name("planar_tools_kinematic", name)
+        assert world.spec.dmp == name
+    scaled = dv.VARIANTS["forestier2017-scaled"]
+    base = dmp.DMP_SETS["forestier2017"]
+    assert scaled.scaled and not base.scaled and scaled.phases == base.phases and scaled.width_rule == base.width_rule
 
 
-@pytest.mark.parametrize("name", ["vendored-75b80b7", "vendored-2d2ec8a", "2d2ec8a-scaled"])
-def test_every_other_variant_moves_the_arm_differently(name):
-    m = np.random.default_rng(4).uniform(-1, 1, (500, dmp.N_PARAMS))
-    diff = np.abs(dv.commands(m, dv.VARIANTS[name]) - dmp.commands(m))
-    assert np.median(diff.max(axis=(1, 2))) > 0.05
-
-
-def test_the_unscaled_forcing_ignores_the_goal_in_the_forcing_term():
-    """With zero weights every variant is the same spring to the goal; with zero goals only
-    the unscaled forcing moves the arm."""
-    m = np.zeros((1, dmp.N_PARAMS))
-    m[0, 8:] = 0.5
-    for v in dv.VARIANTS.values():
-        np.testing.assert_allclose(dv.commands(m, v), dmp.commands(m), atol=1e-12)
+def test_the_scaled_diagnostic_scales_the_forcing_by_the_goal():
+    """With zero goals only the unscaled forcing moves the arm; with goal 1 the two agree."""
     m = np.zeros((1, dmp.N_PARAMS))
     m[0, :8] = 0.3
-    assert np.all(dv.commands(m, dv.VARIANTS["design"]) == 0)
-    assert np.abs(dv.commands(m, dv.VARIANTS["vendored-2d2ec8a"])).max() > 0.1
+    assert np.all(dmp.commands(m, dmp=dv.VARIANTS["forestier2017-scaled"]) == 0)
+    assert np.abs(dmp.commands(m, dmp="forestier2017")).max() > 0.1
+    m[0, 8:] = 1.0
+    np.testing.assert_allclose(dmp.commands(m, dmp=dv.VARIANTS["forestier2017-scaled"]),
+                               dmp.commands(m, dmp="forestier2017"), rtol=0, atol=1e-12)
 
 
 def test_bad_arguments_are_refused_before_any_work(capsys):
@@ -43,12 +41,10 @@ def test_bad_arguments_are_refused_before_any_work(capsys):
     assert "multiple of 100000" in capsys.readouterr().err
 
 
-def test_the_variant_world_is_the_kinematic_world_under_the_design_dmp():
-    from hacob_mj import envs
+def test_the_diagnostic_world_runs_its_own_dmp_one_episode_at_a_time():
     m = np.random.default_rng(5).uniform(-1.2, 1.2, (300, dmp.N_PARAMS))
     ours = envs.load("planar_tools_kinematic").execute_batch(m)
-    np.testing.assert_allclose(dv.VariantWorld(dv.VARIANTS["design"]).execute_batch(m), ours, rtol=0, atol=1e-9)
-    other = dv.VariantWorld(dv.VARIANTS["vendored-2d2ec8a"])
+    other = dv.variant_world("forestier2017-scaled")
     batch = other.execute_batch(m)
     assert not np.allclose(batch, ours)
     # one episode at a time (the learner's call: the world's own one-episode path) too
@@ -58,13 +54,13 @@ def test_the_variant_world_is_the_kinematic_world_under_the_design_dmp():
 def test_early_windows_of_a_short_run(monkeypatch, tmp_path):
     monkeypatch.setattr(dv, "EARLY_ITERATIONS", 3000)
     monkeypatch.setattr(dv, "WINDOWS", ((1000, 3000),))
-    text, results = dv.early(["design"], ["F-RmB", "H-RMB"], 2, tmp_path)
-    row = {tuple(r["window"]): r for r in results["design"]["F-RmB"]["behaviour"]}[(1000, 3000)]
-    assert results["design"]["F-RmB"]["trials"] == 2 and row["sem"]["stick"] >= 0
+    text, results = dv.early(["forestier2017"], ["F-RmB", "H-RMB"], 2, tmp_path)
+    row = {tuple(r["window"]): r for r in results["forestier2017"]["F-RmB"]["behaviour"]}[(1000, 3000)]
+    assert results["forestier2017"]["F-RmB"]["trials"] == 2 and row["sem"]["stick"] >= 0
     assert 0 <= row["ours"]["stick"] < 5           # random babbling: about 1 % 'stick'
     assert row["authors"]["stick"] == pytest.approx(0.86, abs=0.05)
     assert "| F-RmB | authors (exact curves) | 0.9 /" in text
     assert "H-RMB | authors" not in text            # no exact curves of H-RMB in the package
-    assert (tmp_path / "design" / "fidelity.md").exists()
+    assert (tmp_path / "forestier2017" / "fidelity.md").exists()
     with pytest.raises(SystemExit):
         dv.main(["--early", "nope"])

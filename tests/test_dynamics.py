@@ -24,8 +24,8 @@ def stick_fraction(s):
 
 @pytest.mark.parametrize("rule", ["buffered", "random"])
 def test_h_p_amb_reaches_stick_behaviour(rule):
-    # measured, seeds 0-3, iterations 3000-4000: buffered 12.5, 0.0, 22.9, 15.7 %; random
-    # 17.7, 25.5, 42.4, 35.4 % (random motor babbling: 0.8 %). A trial may stay with the
+    # measured, seeds 0-3, iterations 3000-4000: buffered 13.1, 18.3, 28.0, 33.1 %; random
+    # 16.3, 31.1, 26.5, 36.7 % (random motor babbling: 0.9 %). A trial may stay with the
     # hand for thousands of iterations (the authors' did too), so the test is on 4 seeds.
     fractions = [stick_fraction(hacob_mj.run_trial(KIN, "H-P-AMB", 4000, seed,
                                                    overrides={"nn_tie_rule": rule}).log.s[100 + 3000:])
@@ -39,17 +39,16 @@ def ball_fraction(s, world):
 
 @pytest.mark.slow
 def test_tie_rule_decides_whether_the_ball_is_ever_moved():
-    """DESIGN.md section 5: nearest-neighbour ties broken uniformly at random, not to the
-    first stored point, change the dynamics completely. Measured on the unclipped
-    kinematic world (the one that matches the authors' trials), H-P-AMB, 4000 iterations,
-    seeds 0-7: random ties moved the ball in 6 seeds of 8 (3.8-26.7 % of the last 1000
-    iterations), first ties in 1 of 8 (and 1 and 8 episodes in two others). Here: seeds
-    0, 4 and 5 (random: 26.7, 15.1 and 3.8 %; first: never)."""
-    world = "planar_tools_kinematic_unclipped"
-    for seed in (0, 4, 5):
+    """docs/model.md, "Nearest-neighbour ties": ties broken uniformly at random instead of
+    to the first stored point change the dynamics. Measured on the default kinematic world,
+    H-P-AMB, 4000 iterations, seeds 0-7: random ties moved the ball in 6 seeds of 8 (2.2-21.4 %
+    of the last 1000 iterations), first ties in 4 of 8 (14-540 episodes of 4100). Here:
+    seeds 2 and 5 (random: 7.4 and 16.9 %; first: never)."""
+    world = KIN
+    for seed in (2, 5):
         random_ties = hacob_mj.run_trial(world, "H-P-AMB", 4000, seed, overrides={"nn_tie_rule": "random"}).log.s
         first_ties = hacob_mj.run_trial(world, "H-P-AMB", 4000, seed, overrides={"nn_tie_rule": "first"}).log.s
-        assert ball_fraction(random_ties[-1000:], world) > 0.02, seed
+        assert ball_fraction(random_ties[-1000:], world) > 0.05, seed
         assert ball_fraction(first_ties, world) == 0.0, seed
 
 

@@ -5,9 +5,10 @@ the episodes that exercise the welds are found by searching with the kinematic m
 random scanning for stick episodes, then Gaussian perturbations of those (and of the
 ball-moving ones found) until there are enough that move the ball.
 
-The bounds are what the world achieves, with a margin of about 10 over the measured
-worst case, so that a regression shows (measured on these sets: every category equal;
-hand at most 8.4e-6 off, magnets 1.4e-4, the ball 3e-6; gripper and box identical).
+The bounds are what the world achieves, with a margin over the measured worst case, so
+that a regression shows. Measured on these sets with the forestier2017 DMP
+(``scripts/twin_agreement.py``, which also runs 200 000 random episodes): every category
+equal; hand at most 6.5e-6 off, magnets 4.5e-4, the ball 2.8e-5; gripper and box identical.
 The distance to the nearest box centre follows the ball, so it cannot be identical where
 the ball is not: it is checked to differ by no more than the ball does.
 """

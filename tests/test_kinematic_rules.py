@@ -204,10 +204,11 @@ def test_gripper_state_and_sampling_steps():
     np.testing.assert_allclose(s[3:6], hand[:, 1])
 
 
-# Random motor babbling on this world, measured on 1 000 000 episodes (uniform m, seed
-# 2024): 'stick' in 0.7590 %, 'object' in 0.0381 % (DESIGN.md quotes 0.76 % / 0.047 % on
-# 200 000). A change of the rules or of the DMPs moves these rates.
-RANDOM_RATES = {"stick": (7590, 1_000_000), "object": (381, 1_000_000)}
+# Random motor babbling on this world (the forestier2017 DMP), measured on 1 000 000 episodes
+# (uniform m, seed 2024, in 20 batches of 50 000): 'stick' in 0.8762 %, 'object' in 0.0353 %
+# (docs/authors-data.md: the authors' 0.857 % and 0.046 %). A change of the rules or of the
+# DMPs moves these rates.
+RANDOM_RATES = {"stick": (8762, 1_000_000), "object": (353, 1_000_000)}
 
 
 def test_batch_equals_single():

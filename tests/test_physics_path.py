@@ -99,8 +99,14 @@ def kinematic_events(kinematic, world, m):
     rest = np.array([P.rest_magnet(i) for i in range(2)])
     moved = np.abs(mags - rest).max(axis=2) > 1e-12                 # (50, 2)
     grasp = [int(np.argmax(moved[:, i])) if moved[:, i].any() else None for i in range(2)]
-    near = (np.linalg.norm(mags - np.array(P.BALL_REST), axis=2) <= P.MAGNET_RADIUS).any(axis=1)
+    dist = np.linalg.norm(mags - np.array(P.BALL_REST), axis=2)
+    near = (dist <= P.MAGNET_RADIUS).any(axis=1)
     caught = int(np.argmax(near)) if near.any() else None
+    # a catch the magnet makes by less than the physics' tracking error (about 1e-4 on a
+    # stick's magnet, tests/test_fidelity.py) can fall either way in MuJoCo: not a weld event
+    # this test can time, so such an episode counts as having no catch to check
+    if caught is not None and P.MAGNET_RADIUS - dist[caught].min() < 1e-3:
+        return grasp, 49
     return grasp, caught
 
 

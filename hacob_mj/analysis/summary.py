@@ -50,7 +50,7 @@ DTYPES = {"behaviour": np.uint8, "modules": np.uint8, "interests": np.float32, "
           "exploration": np.int32, "ball_cells": np.int32, "ball_counts": np.int32, "tool_cells": np.int32,
           "tool_counts": np.int32}
 # what makes two trials the same trial (a trial is a pure function of these)
-IDENTITY = ("version", "env", "condition", "label", "seed", "iterations", "bootstrap", "config")
+IDENTITY = ("version", "env", "dmp", "condition", "label", "seed", "iterations", "bootstrap", "config")
 
 
 @dataclass

@@ -29,7 +29,7 @@ def add_arguments(parser) -> None:
 
 
 def search_episodes(kinematic, n_stick: int, n_object: int, seed: int = 2016,
-                    scan: int = 20000) -> tuple[np.ndarray, np.ndarray]:
+                    scan: int = 40000) -> tuple[np.ndarray, np.ndarray]:
     """Motor parameters whose kinematic episode grasps a stick (category 'stick') and ones
     that move the ball ('object'): random scanning finds the former (~0.8 %), rounds of
     Gaussian perturbations (sigma 0.1) of them and then of the ball-moving ones found give

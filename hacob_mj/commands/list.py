@@ -55,15 +55,12 @@ def main(args) -> int:
     from ..agent.conditions import EXTRA
     from ..experiment.suite_file import load_suite, suite_names
 
-    print("worlds:")
-    for name, text in envs.describe().items():
-        print(f"  {name:24s} {text}")
+    print("worlds (and the DMP set that turns their motor parameters into commands):")
+    _table((name, f"[{envs.spec(name).dmp or 'no DMP'}] {text}") for name, text in envs.describe().items())
     print("dm_control tasks (hacob_mj.envs.dm_env(NAME)):")
-    for name, text in envs.describe_dm_envs().items():
-        print(f"  {name:24s} {text}")
+    _table(envs.describe_dm_envs().items())
     print("Gymnasium environments (import hacob_mj.gym; gymnasium.make(ID)):")
-    for name, text in _gym_environments():
-        print(f"  {name:28s} {text}")
+    _table(_gym_environments())
     extra = {c.name for c in EXTRA}
     rows, params = _conditions()
     for heading, rows_here in (("conditions:", [r for r in rows if r[0] not in extra]),

@@ -52,13 +52,17 @@ def add_parser(sub) -> None:
 
 
 def _twin(name: str) -> str:
-    """The MuJoCo world to replay a trial of world ``name`` in."""
-    suffix = "_kinematic"
-    return name[: -len(suffix)] if name.endswith(suffix) else name
+    """The MuJoCo world to replay a trial of world ``name`` in: a kinematic world's twin
+    has its name without ``_kinematic`` (same DMP set: ``planar_tools_kinematic_pydmps2014``
+    -> ``planar_tools_pydmps2014``), when such a world is registered."""
+    from .. import envs
+    twin = name.replace("_kinematic", "", 1)
+    return twin if twin in envs.names() else name
 
 
-def _episode_source(args):
-    """(world name, m, description, logged outcome or None) from the arguments."""
+def _read_input(args):
+    """The motor vector, or the trial file, checked: numpy only, so before the back end
+    is chosen (and before mujoco is imported)."""
     import numpy as np
 
     if args.motor is not None:

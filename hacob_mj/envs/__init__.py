@@ -21,6 +21,7 @@ import dataclasses
 import importlib
 from typing import Callable
 
+from ..dmp import DEFAULT_DMP, DMP_SETS
 from ..imports import is_reference, resolve
 from .base import World
 from .spec import WorldSpec
@@ -103,33 +104,43 @@ def _planar(name: str, module: str, cls: str, **fixed):
 
     def build_spec():
         from .planar_spec import planar_spec
-        return planar_spec(name)
+        return planar_spec(name, fixed.get("dmp", DEFAULT_DMP))
     return build, build_spec
 
 
-for _name, _module, _cls, _fixed, _what in (
-    ("planar_tools", "planar_mujoco", "MujocoPlanarWorld", {},
-     "the paper's 2D world in MuJoCo (3-joint arm + gripper, 2 sticks, ball, 10 boxes)"),
-    ("planar_tools_kinematic", "kinematic", "KinematicPlanarWorld", {},
-     "the same world as the paper's exact kinematic rules (fast, the fidelity oracle)"),
-    ("planar_tools_kinematic_unclipped", "kinematic", "KinematicPlanarWorld", {"clip_commands": False},
-     "planar_tools_kinematic without clipping the DMP commands to [-1, 1] (docs/authors-data.md)"),
-):
-    register(_name, *_planar(_name, _module, _cls, **_fixed), _what)
+def _arm3d(name: str, dmp: str):
+    def build(**kwargs):
+        from .arm3d_mujoco import MujocoArm3DWorld
+        return MujocoArm3DWorld(name=name, dmp=dmp, **kwargs)
+
+    def build_spec():
+        from .arm3d_spec import arm3d_spec
+        return arm3d_spec(name, dmp)
+    return build, build_spec
 
 
-def _arm3d(**kwargs):
-    from .arm3d_mujoco import MujocoArm3DWorld
-    return MujocoArm3DWorld(**kwargs)
+def dmp_world_name(base: str, dmp: str) -> str:
+    """The registered name of world ``base`` driven by DMP set ``dmp``: ``base`` itself for
+    the default set, ``base_<set>`` for another (``planar_tools_kinematic_pydmps2014``)."""
+    return base if dmp == DEFAULT_DMP else f"{base}_{dmp}"
 
 
-def _arm3d_spec():
-    from .arm3d_spec import arm3d_spec
-    return arm3d_spec("arm3d_tools")
-
-
-register("arm3d_tools", _arm3d, _arm3d_spec,
-         "the same experiment in 3D (yaw + 3 pitch joints + gripper on a table, 2 sticks, ball, 10 boxes)")
+# every built-in world, in each DMP set (docs/model.md, "Motor commands"); the default set
+# keeps the plain name
+for _set in DMP_SETS:
+    for _name, _module, _cls, _fixed, _what in (
+        ("planar_tools", "planar_mujoco", "MujocoPlanarWorld", {},
+         "the paper's 2D world in MuJoCo (3-joint arm + gripper, 2 sticks, ball, 10 boxes)"),
+        ("planar_tools_kinematic", "kinematic", "KinematicPlanarWorld", {},
+         "the same world as the paper's exact kinematic rules (fast, the fidelity oracle)"),
+        ("planar_tools_kinematic_unclipped", "kinematic", "KinematicPlanarWorld", {"clip_commands": False},
+         "planar_tools_kinematic without clipping the DMP commands to [-1, 1] (docs/authors-data.md)"),
+    ):
+        _full = dmp_world_name(_name, _set)
+        register(_full, *_planar(_full, _module, _cls, dmp=_set, **_fixed), _what)
+    _full = dmp_world_name("arm3d_tools", _set)
+    register(_full, *_arm3d(_full, _set),
+             "the same experiment in 3D (yaw + 3 pitch joints + gripper on a table, 2 sticks, ball, 10 boxes)")
 
 
 # ---------------------------------------------------------------- dm_control tasks
@@ -171,5 +182,5 @@ register_dm_env("arm3d_tools", _task("arm3d_task"),
 
 _BUILTIN = frozenset(_WORLDS)     # registered by this package: every process has them
 
-__all__ = ["World", "WorldSpec", "load", "names", "spec", "register", "describe", "portable",
+__all__ = ["World", "WorldSpec", "dmp_world_name", "load", "names", "spec", "register", "describe", "portable",
            "dm_env", "dm_env_names", "describe_dm_envs", "register_dm_env"]

@@ -16,6 +16,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from ..dmp import DEFAULT_DMP
 from ..paths import model_path
 from . import arm3d_spec as A
 from .mujoco_rules import PLANAR_RULES, RuleConfig, ToolRules
@@ -72,8 +73,8 @@ class MujocoArm3DWorld(MujocoToolWorld):
     """The 3-D world. ``xml_path`` selects another MJCF with the same names."""
 
     def __init__(self, name: str = "arm3d_tools", xml_path: str | Path | None = None,
-                 rules: RuleConfig = ARM3D_RULES):
-        super().__init__(A.arm3d_spec(name), xml_path if xml_path is not None else model_path(MODEL_FILE),
+                 rules: RuleConfig = ARM3D_RULES, dmp: str = DEFAULT_DMP):
+        super().__init__(A.arm3d_spec(name, dmp), xml_path if xml_path is not None else model_path(MODEL_FILE),
                          rules, ACTUATOR_COMMANDS, rules_class=FreeStickRules)
 
     def _finish_batch(self, out: np.ndarray) -> None:

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..dmp import DEFAULT_DMP, dmp_set
 from .layout import OutcomeLayout
 from .spec import BehaviourRule, Space, TOOL_CHOICE, TOOL_EXPLORATION, TOOL_HIERARCHY, WorldSpec
 
@@ -134,7 +135,7 @@ def _space(name: str, sl: slice) -> Space:
     return Space(name, sl, SENSORY_LOW[sl].copy(), SENSORY_HIGH[sl].copy())
 
 
-def arm3d_spec(name: str = "arm3d_tools") -> WorldSpec:
+def arm3d_spec(name: str = "arm3d_tools", dmp: str = DEFAULT_DMP) -> WorldSpec:
     spaces = {
         "hand": _space("hand", HAND),
         "stick1": _space("stick1", STICK1),
@@ -166,4 +167,5 @@ def arm3d_spec(name: str = "arm3d_tools") -> WorldSpec:
         box_index=LAYOUT.index("box"),
         flat_spaces=("hand", "stick1"),   # as the 2D world (the authors' F-RGB)
         layout=LAYOUT,
+        dmp=dmp_set(dmp).name,
     )

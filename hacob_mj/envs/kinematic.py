@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 
-from ..dmp import N_STEPS, check_bounds, checked_commands
+from ..dmp import DEFAULT_DMP, N_STEPS, check_bounds, checked_commands, dmp_set
 from . import planar_spec as P
 from .base import World
 
@@ -253,16 +253,19 @@ _REST_ROW = _rest_outcome()
 
 class KinematicPlanarWorld(World):
     """envs.load("planar_tools_kinematic"); ``clip_commands=False`` is the variant
-    "planar_tools_kinematic_unclipped" (joint commands are not clipped to [-1, 1])."""
+    "planar_tools_kinematic_unclipped" (joint commands are not clipped to [-1, 1]);
+    ``dmp`` names the DMP parameter set (``hacob_mj.dmp.DMP_SETS``)."""
 
-    def __init__(self, name: str = "planar_tools_kinematic", clip_commands: bool = True):
-        self.spec = P.planar_spec(name)
+    def __init__(self, name: str = "planar_tools_kinematic", clip_commands: bool = True,
+                 dmp: str = DEFAULT_DMP):
+        self.spec = P.planar_spec(name, dmp)
         check_bounds(self.spec.motor_low, self.spec.motor_high, name)
         self.clip_commands = bool(clip_commands)
+        self.dmp = dmp_set(dmp)
 
     def _trajectories(self, M: np.ndarray) -> np.ndarray:
         """The (n, 50, 4) commands of validated, clipped motor parameters M (n, 12)."""
-        return checked_commands(M, clip=self.clip_commands)
+        return checked_commands(M, clip=self.clip_commands, dmp=self.dmp)
 
     def _execute_one(self, m: np.ndarray) -> np.ndarray:
         return outcome_one(self._trajectories(m[None]))[0]

@@ -24,7 +24,8 @@ import mujoco
 import mujoco.rollout
 import numpy as np
 
-from ..dmp import N_STEPS, check_bounds, check_motor, checked_commands, commands as dmp_commands
+from ..dmp import (DEFAULT_DMP, N_STEPS, check_bounds, check_motor, checked_commands, commands as dmp_commands,
+                   dmp_set)
 from .base import SimulationError, World
 from .deadbeat import check_model
 from .layout import OutcomeLayout
@@ -120,6 +121,7 @@ class MujocoToolWorld(World):
         self.command_of_actuator = actuator_map(self.model, commands)
         self.n_dmps = int(max(commands.values())) + 1
         check_bounds(spec.motor_low, spec.motor_high, spec.name)
+        self.dmp = dmp_set(spec.dmp or DEFAULT_DMP)
         if spec.motor_dim != 3 * self.n_dmps:
             raise ValueError(f"world {spec.name!r}: {self.n_dmps} commanded dimensions need "
                              f"{3 * self.n_dmps} motor parameters, the spec has {spec.motor_dim}")
@@ -192,7 +194,7 @@ class MujocoToolWorld(World):
         if np.ndim(m) != 1:
             raise ValueError(f"commands takes one motor vector of shape ({self.motor_dim},); got {np.shape(m)}")
         params = np.clip(check_motor(m, self.motor_dim), self.spec.motor_low, self.spec.motor_high)
-        return dmp_commands(params[0], self.n_dmps)
+        return dmp_commands(params[0], self.n_dmps, dmp=self.dmp)
 
     def reset(self) -> None:
         """Everything at rest: qpos0, zero velocities, welds off, rule state cleared."""
@@ -299,7 +301,7 @@ class MujocoToolWorld(World):
 
     def actuator_commands(self, M: np.ndarray) -> np.ndarray:
         """(n, 50, nu) actuator commands of validated, clipped motor parameters M (n, d)."""
-        traj = checked_commands(M, self.n_dmps)                           # (n, 50, n_dmps)
+        traj = checked_commands(M, self.n_dmps, dmp=self.dmp)             # (n, 50, n_dmps)
         return traj[:, :, self.command_of_actuator]                       # a new C-ordered array
 
     def _outcomes(self, ctrl: np.ndarray, on_step=None) -> np.ndarray:

@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..dmp import DEFAULT_DMP
 from ..paths import model_path
 from . import planar_spec as P
 from .mujoco_rules import PLANAR_RULES, RuleConfig
@@ -31,8 +32,8 @@ class MujocoPlanarWorld(MujocoToolWorld):
     """The paper's 2D world in MuJoCo. ``xml_path`` selects another MJCF (same names)."""
 
     def __init__(self, name: str = "planar_tools", xml_path: str | Path | None = None,
-                 rules: RuleConfig = PLANAR_RULES):
-        super().__init__(P.planar_spec(name), xml_path if xml_path is not None else model_path(MODEL_FILE),
+                 rules: RuleConfig = PLANAR_RULES, dmp: str = DEFAULT_DMP):
+        super().__init__(P.planar_spec(name, dmp), xml_path if xml_path is not None else model_path(MODEL_FILE),
                          rules, ACTUATOR_COMMANDS)
 
     def _finish_batch(self, out: np.ndarray) -> None:

@@ -10,6 +10,7 @@ import math
 
 import numpy as np
 
+from ..dmp import DEFAULT_DMP, dmp_set
 from .layout import OutcomeLayout
 from .spec import BehaviourRule, Space, TOOL_CHOICE, TOOL_EXPLORATION, TOOL_HIERARCHY, WorldSpec
 
@@ -94,7 +95,7 @@ def _space(name: str, sl: slice) -> Space:
     return Space(name, sl, SENSORY_LOW[sl].copy(), SENSORY_HIGH[sl].copy())
 
 
-def planar_spec(name: str) -> WorldSpec:
+def planar_spec(name: str, dmp: str = DEFAULT_DMP) -> WorldSpec:
     L = LAYOUT
     spaces = {
         "hand": _space("hand", L.span("hand_x", "gripper")),
@@ -125,4 +126,5 @@ def planar_spec(name: str) -> WorldSpec:
         box_index=L.index("box"),
         flat_spaces=("hand", "stick1"),   # the as-run F-RGB: outcome values 0-14
         layout=L,
+        dmp=dmp_set(dmp).name,
     )

@@ -84,6 +84,9 @@ class WorldSpec:
     flat_spaces: tuple[str, ...] = ()
     extra: dict = field(default_factory=dict)
     layout: OutcomeLayout | None = None   # the outcome's order (the MuJoCo worlds need it)
+    # the DMP parameter set that turns motor parameters into commands (``hacob_mj.dmp``);
+    # None for a world that does not use the package's DMPs
+    dmp: str | None = None
 
     def __post_init__(self):
         if self.layout is not None and self.layout.dim != self.sensory_dim:

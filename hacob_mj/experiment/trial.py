@@ -123,6 +123,7 @@ def run_trial(env, condition, iterations: int, seed: int, overrides: dict | None
         meta={
             "version": __version__,
             "env": spec.name,
+            "dmp": spec.dmp,
             "condition": cond.name,
             "seed": seed,
             "iterations": iterations,
