@@ -1,14 +1,14 @@
 """What the paper published, to put beside our numbers, each with where it comes from.
 
-Table 1 is in the paper's text. Fig. 5 is a figure: the paper's text gives none of its
-medians or stars, so only the values that the project's specification and issues read off
-it are here, each with its source; the others are None, and the report prints them as
-"TODO: not transcribed" rather than guessing. The authors' box count included "no box" as
-one of the boxes reached (issue 12: their F-RmB median of 2 is one box plus "none"), so
-their box medians are compared with ``box_authors``, our count with "none" included.
+Table 1 is in the paper's text. Fig. 5 is a figure: its exact medians and quartiles were
+read from the vector paths of the authors' own plots (``hacob_mj/reference/
+authors_fig5.json``, which says from which files). Its significance stars are not
+transcribed. The authors' box count included "no box" as one of the boxes reached (their
+F-RmB median of 2 is one box plus "none"), so their box medians are compared with
+``box_authors``, our count with "none" included.
 
 The late behaviour percentages (last 20 % of iterations) of the conditions whose exact mean
-curves are not in ``hacob_mj/reference/authors.npz`` are those quoted in issue 10; the
+curves are not in ``hacob_mj/reference/authors.npz`` are the paper's quoted ones; the
 others are computed from the exact curves (``late_from_curves``).
 """
 from __future__ import annotations
@@ -32,28 +32,33 @@ TABLE1 = {
 # (Mann-Whitney U tests, p < 10^-4)" on the number of abrupt changes
 GR_ABRUPT_P = 1e-4
 
-# Fig. 5 medians (100 trials per condition), measure -> condition -> cells (boxes)
+# Fig. 5 exactly (hacob_mj/reference/authors_fig5.json): measure -> condition -> median, q1,
+# q3 of the cells (boxes) reached by 100 000 iterations, over the authors' 100 trials.
+# Their box count includes "no box", so it is keyed ``box_authors`` as ours with "none".
+def _fig5() -> tuple[dict[str, dict[str, dict[str, float]]], str]:
+    from importlib import resources
+    import json
+    text = resources.files("hacob_mj").joinpath("reference/authors_fig5.json").read_text(encoding="utf-8")
+    data = json.loads(text)
+    rename = {"box": "box_authors"}
+    return ({rename.get(m, m): {c: {k: float(v[k]) for k in ("median", "q1", "q3")} for c, v in per.items()}
+             for m, per in data["measures"].items()}, data["_source"])
+
+
+FIG5, FIG5_SOURCE = _fig5()
 FIG5_MEDIANS: dict[str, dict[str, float | None]] = {
-    m: {c: None for c in PAPER_ORDER} for m in ("hand", "stick_1", "stick_2", "object", "box_authors")
-}
-FIG5_MEDIANS["object"].update({"H-RMB": 2235, "H-P-AMB": 2440, "H-GR-AMB": 1238, "H-P-AMB-CTC": 2340})
-FIG5_MEDIANS["stick_2"].update({"F-RmB": 310, "F-RGB": 150})
-FIG5_MEDIANS["box_authors"].update({"F-RmB": 2})
-FIG5_SOURCES = {
-    "object": "issue 10 (object cells, 'paper median', read off Fig. 5)",
-    "stick_2": "DESIGN.md section 5 (Fig. 5: F-RGB 150 stick-2 cells against 310 for random babbling)",
-    "box_authors": "issue 12 (the authors' F-RmB box median of 2: one box plus 'none')",
-}
+    m: {c: per.get(c, {}).get("median") for c in PAPER_ORDER} for m, per in FIG5.items()}
+FIG5_SOURCES = {m: "hacob_mj/reference/authors_fig5.json: " + FIG5_SOURCE for m in FIG5}
 # Fig. 5's significance stars, (measure, a, b) -> stars: none transcribed yet (TODO)
 FIG5_STARS: dict[tuple[str, str, str], str] = {}
 
-# late behaviour % (hand, stick, object) where the exact curves are not packaged (issue 10)
+# late behaviour % (hand, stick, object) where the exact curves are not packaged (quoted)
 LATE_QUOTED = {
     "H-RMB": {"hand": 58.1, "stick": 22.9, "object": 19.0},
     "H-GR-AMB": {"hand": 39.0, "stick": 23.2, "object": 37.8},
     "H-P-AMB-CTC": {"hand": 51.3, "stick": 26.0, "object": 22.7},
 }
-LATE_SOURCE_QUOTED = "issue 10 (the paper's late percentages)"
+LATE_SOURCE_QUOTED = "the authors' late percentages as given to the project (their exact curves are not packaged)"
 LATE_SOURCE_CURVES = "the authors' exact mean curves (hacob_mj/reference/authors.npz), iterations 80k-100k"
 
 
