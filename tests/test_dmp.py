@@ -140,3 +140,23 @@ def test_checked_commands_are_the_commands_of_parameters_within_bounds():
     dmp.check_bounds(-np.ones(3), np.ones(3), "w")
     with pytest.raises(ValueError, match=r"'wide'.*within \[-1, 1\]"):
         dmp.check_bounds(-np.ones(3), np.full(3, 1.5), "wide")
+
+
+def test_the_set_travels_with_a_trial_into_its_summary(tmp_path):
+    from hacob_mj import envs
+    from hacob_mj.analysis import summary as sfile
+    from hacob_mj.analysis.reduce import reduce
+    from hacob_mj.experiment import log as trial_log
+    from hacob_mj.experiment.trial import run_trial
+    metas = {}
+    for world in ("planar_tools_kinematic", "planar_tools_kinematic_pydmps2014"):
+        path = run_trial(world, "H-P-AMB", 150, 0).save(tmp_path / world / "trial-0.npz")
+        log = trial_log.load(path)
+        summary = reduce(log, path)
+        metas[world] = summary.meta["trial"]
+        assert log.meta["dmp"] == summary.meta["trial"]["dmp"] == envs.spec(world).dmp
+    assert metas["planar_tools_kinematic"]["dmp"] == "forestier2017"
+    assert metas["planar_tools_kinematic_pydmps2014"]["dmp"] == "pydmps2014"
+    # two trials that differ only in their DMP set are never taken for one another
+    same_name = dict(metas["planar_tools_kinematic_pydmps2014"], env="planar_tools_kinematic")
+    assert sfile.identity(same_name) != sfile.identity(metas["planar_tools_kinematic"])
