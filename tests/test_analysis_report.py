@@ -242,3 +242,111 @@ def test_a_figure_saved_twice_has_the_same_bytes(tmp_path, monkeypatch):
         save_figure(fig, tmp_path / str(k), "f")
         out.append({ext: (tmp_path / str(k) / f"f.{ext}").read_bytes() for ext in ("png", "pdf")})
     assert out[0] == out[1]
+
+
+# --- one row per configuration; what a report holds and lacks, said at its top ---------
+
+SMALL = 2_100
+
+
+def small_trial(root, seed, label="H-P-AMB", condition="H-P-AMB", **config):
+    """A synthetic trial of ``condition`` (2 000 iterations) whose recorded configuration
+    has ``config`` changed, filed under ``label`` as a suite would file it."""
+    log = synthetic_log(waves_codes(SMALL, 500, 1000 + 100 * seed, seed=seed), condition=condition, seed=seed)
+    log.meta["config"].update(config)
+    if label != condition:
+        log.meta["label"] = label
+    return log.save(root / label / f"trial-{seed}.npz")
+
+
+def test_a_row_is_one_configuration_named_after_what_it_changes(tmp_path):
+    from hacob_mj.analysis.report import build_report
+    from hacob_mj.analysis.report_md import render_markdown
+    from hacob_mj.analysis.trials import find_inputs, load_summaries
+    small_trial(tmp_path, 0)
+    small_trial(tmp_path, 1, k=5)                        # hacob-mj trial --set k=5: the same label
+    small_trial(tmp_path, 2, architecture="flat")
+    small_trial(tmp_path, 3, label="H-P-AMB-again")     # the defaults under another label: pooled
+    report = build_report(load_summaries(find_inputs(tmp_path))[0], tmp_path)
+    rows = report["conditions"]
+    assert list(rows) == ["H-P-AMB", "H-P-AMB+architecture=flat", "H-P-AMB+k=5"]
+    assert [(r["trials"], r["seeds"], r["labels"], r["changes"]) for r in rows.values()] == [
+        (2, [0, 3], ["H-P-AMB", "H-P-AMB-again"], {}),
+        (1, [2], ["H-P-AMB"], {"architecture": "flat"}),
+        (1, [1], ["H-P-AMB"], {"k": 5})]
+    assert all(r["condition"] == "H-P-AMB" for r in rows.values())
+    md = render_markdown({**report, "skipped": []})
+    assert "| H-P-AMB | H-P-AMB | none | H-P-AMB, H-P-AMB-again | 2 | 0, 3 |" in md
+    assert "| H-P-AMB+k=5 | H-P-AMB | k=5 | H-P-AMB | 1 | 1 |" in md
+    assert "trials of different configurations are never pooled, whatever their labels" in md
+    # one trial under two labels is one trial, not two of the same row
+    small_trial(tmp_path, 0, label="H-P-AMB-copy")
+    with pytest.raises(ValueError, match=r"H-P-AMB-copy/trial-0.npz: the same trial as .*/H-P-AMB/trial-0.npz "
+                                         r"\(world, seed, iterations, configuration; a label does not make another"):
+        load_summaries(find_inputs(tmp_path))
+
+
+def test_the_report_says_which_inputs_it_read_and_why(tmp_path):
+    from hacob_mj.analysis.reduce import write_summary
+    from hacob_mj.analysis.report import build_report
+    from hacob_mj.analysis.report_md import render_markdown
+    from hacob_mj.analysis.trials import find_inputs, load_summaries
+    for seed in (0, 1):
+        write_summary(small_trial(tmp_path, seed))     # trial files, their summaries beside them
+    report = build_report(load_summaries(find_inputs(tmp_path))[0], tmp_path)
+    assert report["inputs"] == {"trial_files": 0, "summaries": 2, "summaries_beside_trial_files": 2}
+    assert ("Read 2 trial(s): 0 from their trial files, 2 from the summaries beside their trial files (a summary "
+            "of the same trial stands for its file: the same numbers, without reading the file's arrays), 0 from "
+            "summaries alone (no trial file).") in render_markdown({**report, "skipped": []})
+
+
+def _manifest(run, done, pending, finished):
+    entries = [{"file": f"H-P-AMB/trial-{s}.npz", "label": "H-P-AMB", "condition": "H-P-AMB", "seed": s,
+                "status": "done"} for s in done]
+    entries += [{"file": f"H-P-AMB/trial-{s}.npz", "label": "H-P-AMB", "condition": "H-P-AMB", "seed": s,
+                 "status": "pending"} for s in pending]
+    (run / "manifest.json").write_text(json.dumps({"suite": "t", "finished": finished, "trials": entries}))
+
+
+def test_an_interrupted_run_is_reported_as_incomplete_at_the_top(tmp_path, capsys):
+    run = tmp_path / "run"
+    for seed in (0, 1):
+        small_trial(run, seed)
+    _manifest(run, done=(0, 1), pending=(2, 3), finished=False)     # as a run killed half way leaves it
+    assert cli.main(["analyze", str(run)]) == 1
+    captured = capsys.readouterr()
+    assert "incomplete: 2 planned trial(s) are not in the report" in captured.err
+    assert "missing: H-P-AMB/trial-3.npz (not run)" in captured.err
+    md = (run / "report.md").read_text()
+    top = md.split("## ")[0]
+    assert ("**Incomplete: 2 trial(s) that the run planned (manifest.json) are not in this report** (the run did "
+            "not finish: rerun it to resume):") in top
+    assert "- `H-P-AMB/trial-2.npz` (H-P-AMB, seed 2): not run" in top
+    assert [m["file"] for m in json.loads((run / "report.json").read_text())["missing"]] == \
+        ["H-P-AMB/trial-2.npz", "H-P-AMB/trial-3.npz"]
+    # resumed to the end: the same command regenerates its own report, complete now
+    for seed in (2, 3):
+        small_trial(run, seed)
+    _manifest(run, done=(0, 1, 2, 3), pending=(), finished=True)
+    assert cli.main(["analyze", str(run)]) == 0
+    assert "Incomplete" not in (run / "report.md").read_text()
+
+
+def test_a_report_replaces_only_its_own_files(tmp_path, capsys):
+    from hacob_mj.analysis.report import REPORT_FILES, owned
+    run, out = tmp_path / "run", tmp_path / "out"
+    small_trial(run, 0)
+    out.mkdir()
+    (out / "report.md").write_text("my notes")
+    assert cli.main(["analyze", str(run), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert f"the report's folder {out}: report.md already exists and hacob-mj did not write it there" in err
+    assert "--overwrite" in err and (out / "report.md").read_text() == "my notes"
+    assert sorted(p.name for p in out.iterdir()) == ["report.md"]        # refused before any work
+    assert cli.main(["analyze", str(run), "--out", str(out), "--overwrite"]) == 0
+    written = {p.name for p in out.iterdir()}
+    assert written == owned(out) and written <= set(REPORT_FILES)
+    # a file the report did not write, under a name a report may write: refused
+    (out / "sensitivity.png").write_bytes(b"someone's picture")
+    assert cli.main(["analyze", str(run), "--out", str(out)]) == 2
+    assert "sensitivity.png already exists" in capsys.readouterr().err

@@ -109,3 +109,33 @@ def test_mixed_lengths_of_one_label_are_refused(tmp_path):
     (tmp_path / "empty").mkdir()
     with pytest.raises(ValueError, match="no trial"):
         F.collect(tmp_path / "empty")
+
+
+def test_trials_too_short_for_every_window_are_refused_with_the_reason(tmp_path, capsys):
+    run = tmp_path / "run"
+    hacob_mj.run_trial("planar_tools_kinematic", "F-RmB", 200, 0).save(run / "F-RmB" / "trial-0.npz")
+    assert cli(["fidelity", str(run)]) == 2
+    err = capsys.readouterr().err
+    assert ("nothing to compare with the authors' trials:\n  F-RmB: 300 episodes, shorter than the first window "
+            "(1k-3k for behaviour)\n(their mean curves: F-RGB, F-RmB, H-P-AMB; their module interests: H-P-AMB, "
+            "H-RMB; a window counts once the trials cover all of it)") in err
+    assert not list(run.glob("fidelity*"))
+
+
+def test_rows_are_configurations_and_only_their_own_files_are_replaced(tmp_path, capsys):
+    from hacob_mj.analysis.synthetic import synthetic_log
+    run = tmp_path / "run"
+    for seed, ties in ((0, "buffered"), (1, "random")):      # one label, two configurations
+        log = synthetic_log(np.zeros(3100, int), condition="H-P-AMB", seed=seed)
+        log.meta["config"]["nn_tie_rule"] = ties
+        log.save(run / "H-P-AMB" / f"trial-{seed}.npz")
+    assert sorted(F.collect(run)) == ["H-P-AMB", "H-P-AMB+nn_tie_rule=random"]
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "fidelity.md").write_text("my notes")
+    assert cli(["fidelity", str(run), "--out", str(out)]) == 2
+    assert "fidelity.md already exists and hacob-mj did not write it there" in capsys.readouterr().err
+    assert (out / "fidelity.md").read_text() == "my notes"
+    assert cli(["fidelity", str(run), "--out", str(out), "--overwrite"]) == 0
+    assert cli(["fidelity", str(run), "--out", str(out)]) == 0              # its own files now
+    assert set(json.loads((out / "fidelity.json").read_text())["labels"]) == {"H-P-AMB", "H-P-AMB+nn_tie_rule=random"}

@@ -50,3 +50,15 @@ def test_compare_names_bad_input(tmp_path, capsys):
     assert cli.main(["compare", str(a), str(tmp_path / "bad.json"), "--out", str(tmp_path / "c")]) == 2
     assert "not a JSON report" in capsys.readouterr().err
     assert not (tmp_path / "c").exists()
+
+
+def test_compare_replaces_its_own_files_only(tmp_path, capsys):
+    a = study(tmp_path / "a", "planar_tools_kinematic", waves=True, seeds=(0,), conditions=("H-RMB",))
+    out = tmp_path / "c"
+    out.mkdir()
+    (out / "compare.md").write_text("my notes")
+    assert cli.main(["compare", str(a), str(a), "--out", str(out)]) == 2
+    assert f"--out {out}: compare.md already exists and hacob-mj did not write it there" in capsys.readouterr().err
+    assert (out / "compare.md").read_text() == "my notes" and not (out / "compare.json").exists()
+    assert cli.main(["compare", str(a), str(a), "--out", str(out), "--overwrite"]) == 0
+    assert cli.main(["compare", str(a), str(a), "--out", str(out)]) == 0     # an earlier comparison's

@@ -144,14 +144,14 @@ def test_the_report_from_summaries_alone_is_the_report_from_trial_files(tmp_path
             shutil.copy(tmp_path / "sums" / cond / (p.stem + ".summary.npz"), p.parent)
     from_trials = analyze(trials, tmp_path / "r_trials")
     from_sums = analyze(tmp_path / "sums", tmp_path / "r_sums")
-    assert from_trials["inputs"] == {"trial_files": 12, "summaries": 0}
-    assert from_sums["inputs"] == {"trial_files": 0, "summaries": 12}
+    assert from_trials["inputs"] == {"trial_files": 12, "summaries": 0, "summaries_beside_trial_files": 0}
+    assert from_sums["inputs"] == {"trial_files": 0, "summaries": 12, "summaries_beside_trial_files": 0}
     on_disk = [json.loads((tmp_path / r / "report.json").read_text()) for r in ("r_trials", "r_sums")]
     assert _without_inputs(on_disk[0]) == _without_inputs(on_disk[1])
     # the mixed folder's report, without drawing its figures again
     from hacob_mj.analysis.report import build_report
     mixed_report = build_report(load_summaries(find_inputs(mixed))[0], mixed)
-    assert mixed_report["inputs"] == {"trial_files": 6, "summaries": 6}
+    assert mixed_report["inputs"] == {"trial_files": 6, "summaries": 6, "summaries_beside_trial_files": 0}
     assert json.loads(json.dumps(_without_inputs(mixed_report))) == \
         {k: v for k, v in _without_inputs(on_disk[0]).items() if k not in ("figures", "notes", "skipped")}
     assert on_disk[0]["conditions"]["H-P-AMB"]["waves_valid"] == 3          # not an empty report
@@ -186,6 +186,11 @@ def test_summarize_is_idempotent_copies_and_refuses_other_trials(tmp_path, capsy
     assert "--overwrite" in err and not (out / "H-RMB" / "trial-2.summary.npz").exists()
     assert cli.main(["summarize", str(other), "--out", str(out), "--overwrite", "--no-progress"]) == 0
     assert "2 summaries written from trial files, 0 copied, 1 already up to date" in capsys.readouterr().out
+    # a file at a summary's place that is not a summary is someone's: refused too
+    (out / "H-RMB" / "trial-2.summary.npz").write_bytes(b"my own file")
+    assert cli.main(["summarize", str(other), "--out", str(out), "--no-progress"]) == 2
+    assert "H-RMB/trial-2.summary.npz is not a trial summary" in capsys.readouterr().err
+    assert (out / "H-RMB" / "trial-2.summary.npz").read_bytes() == b"my own file"
     # a broken trial file is named, the others are summarised, the exit code says so
     (other / "H-RMB" / "trial-1.npz").write_bytes(b"not a zip")
     assert cli.main(["summarize", str(other), "--no-progress"]) == 1

@@ -15,7 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..experiment.atomic import write_atomic, write_json_atomic
+from ..experiment.atomic import (check_folder, check_replaceable, read_json_dict, write_atomic,
+                                 write_json_atomic)
 from . import published
 from .stats import fisher, format_p, mann_whitney, stars
 
@@ -107,13 +108,25 @@ def markdown(result: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write(a_path, b_path, out: str | os.PathLike) -> dict:
+COMPARE_FILES = ("compare.md", "compare.json")
+
+
+def owned(out: Path) -> set[str]:
+    """The files of an earlier comparison in ``out`` (a compare.json of ours)."""
+    old = read_json_dict(out / "compare.json")
+    return set(COMPARE_FILES) if old is not None and {"a", "b", "conditions"} <= set(old) else set()
+
+
+def write(a_path, b_path, out: str | os.PathLike, overwrite: bool = False) -> dict:
     """Compare the reports at ``a_path`` and ``b_path``; write compare.md and compare.json
-    into ``out``."""
-    result = compare(read_report(a_path), read_report(b_path))
+    into ``out``, replacing an earlier comparison there, and other files of those names
+    only with ``overwrite``."""
     out = Path(out)
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} is a file; the comparison goes into a folder")
+    check_folder(out, "--out")
+    check_replaceable(out, COMPARE_FILES, owned(out), "--out", overwrite)
+    result = compare(read_report(a_path), read_report(b_path))
     out.mkdir(parents=True, exist_ok=True)
     write_json_atomic(out / "compare.json", result)
     text = markdown(result).encode()

@@ -23,10 +23,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..experiment.atomic import write_atomic, write_json_atomic
+from ..experiment.atomic import (check_folder, check_replaceable, read_json_dict, write_atomic,
+                                 write_json_atomic)
 from ..reference.authors import load_reference
 from .behaviour import BIN, CATEGORIES
-from .trials import find_inputs, load_summaries
+from .trials import by_configuration, find_inputs, load_summaries
 
 BEHAVIOUR_WINDOWS = ((1000, 3000), (3000, 5000), (5000, 10000), (30000, 50000), (80000, 100000))
 INTEREST_WINDOWS = ((5000, 10000), (15000, 20000), (40000, 50000), (80000, 100000))
@@ -35,6 +36,7 @@ INTEREST_EVERY = 100       # the authors' interest curves have a point every 100
 # 1.5 where the authors' exceed 4 %; each module's mean interest within 25 %
 STICK_POINTS, OBJECT_POINTS, OBJECT_FACTOR, OBJECT_FACTOR_ABOVE = 3.0, 2.0, 1.5, 4.0
 INTEREST_RELATIVE = 0.25
+FIDELITY_FILES = ("fidelity.md", "fidelity.json", "fidelity_curves.png", "fidelity_interests.png")
 
 
 def reference_conditions(ref: dict, what: str) -> set[str]:
@@ -59,13 +61,15 @@ class LabelTrials:
 
 def collect(run_dir: str | os.PathLike) -> dict[str, LabelTrials]:
     """Every trial under ``run_dir`` (trial files or their summaries, read as the report
-    reads them: ``trials.load_summaries``), grouped by label; trials of one label must
-    share a world and a length (an error names the odd one)."""
+    reads them: ``trials.load_summaries``), grouped by configuration and named as the
+    report names its rows (``trials.by_configuration``: ``H-P-AMB+nn_tie_rule=random``);
+    trials of one configuration must share a world and a length (an error names the odd
+    one)."""
     files = find_inputs(run_dir)
     if not files:
         raise ValueError(f"no trial-*.npz files or summaries under {run_dir}")
     out: dict[str, LabelTrials] = {}
-    for s in load_summaries(files)[0]:
+    for s in by_configuration(load_summaries(files)[0])[0]:
         meta = s.meta["trial"]
         if s.bootstrap % INTEREST_EVERY:
             raise ValueError(f"{s.path}: a bootstrap of {s.bootstrap} episodes is not a multiple of "
@@ -193,6 +197,11 @@ def markdown(result: dict) -> str:
                          for o, a, ok in zip(row["ours"], row["authors"], row["target_met"])]
                 lines.append(f"| {label} | {r['trials']} | {_fmt_window(row['window'])} | " + " | ".join(cells) + " |")
         lines += ["", f"✗: more than {INTEREST_RELATIVE:.0%} away from the authors' mean."]
+    bare = [label for label, r in result.items()
+            if not r["interests"] and not any(row["authors"] for row in r["behaviour"])]
+    if bare:
+        lines += ["", "Nothing of the authors' to compare with (they did not publish the condition, or the "
+                  f"trials are shorter than its windows): {', '.join(bare)}."]
     return "\n".join(lines) + "\n"
 
 
@@ -261,13 +270,50 @@ def figures(groups: dict[str, LabelTrials], ref: dict, out: Path) -> list[str]:
     return written
 
 
-def fidelity(run_dir: str | os.PathLike, out: str | os.PathLike | None = None) -> dict:
-    """Compare every label under ``run_dir`` with the authors' data; write fidelity.md,
-    fidelity.json and the figures into ``out`` (default: ``run_dir``). Returns the result."""
+def owned(out: Path) -> set[str]:
+    """The files of an earlier comparison in ``out`` (its fidelity.json lists its figures)."""
+    old = read_json_dict(out / "fidelity.json")
+    if old is None or not {"labels", "figures"} <= set(old) or not isinstance(old["figures"], list):
+        return set()
+    return {"fidelity.md", "fidelity.json", *old["figures"]}
+
+
+def _nothing_to_compare(groups: dict[str, LabelTrials], result: dict, ref: dict) -> str | None:
+    """Why no row has anything of the authors' beside it, or None if some row has."""
+    if any(row["authors"] for r in result.values() for row in r["behaviour"]) or \
+            any(r["interests"] for r in result.values()):
+        return None
+    curves, interests = reference_conditions(ref, "curves"), reference_conditions(ref, "interests")
+    first_b, first_i = BEHAVIOUR_WINDOWS[0], INTEREST_WINDOWS[0]
+    why = []
+    for label, g in groups.items():
+        windows = ([f"{_fmt_window(first_b)} for behaviour"] if g.condition in curves else []) + \
+                  ([f"{_fmt_window(first_i)} for interests"] if g.condition in interests else [])
+        if not windows:
+            why.append(f"{label}: the authors published no data of condition {g.condition}")
+        else:
+            why.append(f"{label}: {g.n} episodes, shorter than the first window ({', '.join(windows)})")
+    return ("nothing to compare with the authors' trials:\n  " + "\n  ".join(why) +
+            f"\n(their mean curves: {', '.join(sorted(curves))}; their module interests: "
+            f"{', '.join(sorted(interests))}; a window counts once the trials cover all of it)")
+
+
+def fidelity(run_dir: str | os.PathLike, out: str | os.PathLike | None = None, overwrite: bool = False) -> dict:
+    """Compare every configuration under ``run_dir`` with the authors' data; write
+    fidelity.md, fidelity.json and the figures into ``out`` (default: ``run_dir``).
+    Returns the result. ValueError, with nothing written, where no trial has anything to
+    compare (too short for every window, or conditions the authors did not publish);
+    files of ``out`` that are not an earlier comparison's are replaced only with
+    ``overwrite``."""
     out = Path(out or run_dir)
+    check_folder(out, "the comparison's folder")
+    check_replaceable(out, FIDELITY_FILES, owned(out), "the comparison's folder", overwrite)
     groups = collect(run_dir)
     ref = load_reference()
     result = compare(groups, ref)
+    why = _nothing_to_compare(groups, result, ref)
+    if why:
+        raise ValueError(why)
     out.mkdir(parents=True, exist_ok=True)
     files = figures(groups, ref, out)
     text = markdown(result).encode()

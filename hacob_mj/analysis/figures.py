@@ -41,6 +41,12 @@ KILO = FuncFormatter(lambda x, _: f"{x / 1000:g}k" if x else "0")
 LATE_START = published.PAPER_ITERATIONS * (1 - 0.2)   # the paper's last 20 % (its late values)
 
 
+# every figure a report may draw (report.REPORT_FILES: what it may replace in its folder)
+FIGURES = ("fig_headline", "fig3_interests", "fig4_behaviours", "fig5_exploration", "fig6_tool_choice",
+           "exploration_curves", "sensitivity")
+FIGURE_FILES = tuple(f"{name}.{ext}" for name in FIGURES for ext in ("png", "pdf"))
+
+
 def save_figure(fig, out: Path, name: str) -> list[str]:
     files = []
     for ext in ("png", "pdf"):

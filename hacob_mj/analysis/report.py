@@ -9,7 +9,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..experiment.atomic import write_atomic, write_json_atomic
+from ..experiment.atomic import (check_folder, check_replaceable, read_json_dict, write_atomic,
+                                 write_json_atomic)
 from ..reference.authors import load_reference
 from . import figures, findings, published
 from .behaviour import CATEGORIES
@@ -17,7 +18,7 @@ from .calibration import expected_bias, load_bias
 from .published import PAPER_ITERATIONS, PAPER_ORDER, PUBLISHED_TRIALS, TABLE1
 from .report_md import render_markdown
 from .stats import binomial_ci, pairwise
-from .trials import PATTERN, TrialSummary, check_comparable, find_inputs, load_summaries
+from .trials import PATTERN, TrialSummary, by_configuration, check_comparable, find_inputs, load_summaries
 
 WAVES_RULE = (
     "Each curve is read as its median over consecutive 2000-iteration windows, then as the running "
@@ -30,6 +31,10 @@ WAVES_RULE = (
 )
 ABRUPT = "abrupt_changes"
 CI_LEVEL = 0.95
+# every file a report may write; an existing one is replaced only where an earlier report
+# there lists it as its own (``owned``), or with --overwrite
+REPORT_FILES = ("report.md", "report.json", *figures.FIGURE_FILES)
+MANIFEST = "manifest.json"       # a run's (experiment/manifest.py), which says what it planned
 
 
 def order(names) -> list[str]:
@@ -39,7 +44,8 @@ def order(names) -> list[str]:
 
 
 def group(summaries: list[TrialSummary]) -> dict[str, list[TrialSummary]]:
-    """Trials by label, in the paper's order, each label's trials by seed."""
+    """Trials by row (``by_configuration`` names them), in the paper's order, each row's
+    trials by seed."""
     by_cond: dict[str, list[TrialSummary]] = {}
     for s in sorted(summaries, key=lambda s: (s.condition, s.seed, str(s.path))):
         by_cond.setdefault(s.condition, []).append(s)
@@ -63,12 +69,14 @@ def _timing(trials: list[TrialSummary]) -> dict:
             "cpu_time_s": float(sum(cpu)) if len(cpu) == len(timed) else None}
 
 
-def _condition_entry(trials: list[TrialSummary], run_dir: Path, bias: dict) -> dict:
+def _condition_entry(trials: list[TrialSummary], run_dir: Path, bias: dict, row: dict) -> dict:
     measures = list(trials[0].exploration)
     at = trials[0].exploration_at
     valid = int(sum(t.waves["valid"] for t in trials))
     return {
         "condition": trials[0].base_condition,
+        "changes": row["changes"],
+        "labels": row["labels"],
         "trials": len(trials),
         "iterations": trials[0].iterations,
         "bootstrap": trials[0].bootstrap,
@@ -85,7 +93,7 @@ def _condition_entry(trials: list[TrialSummary], run_dir: Path, bias: dict) -> d
                               **{m: np.median([t.exploration_curve[m] for t in trials], axis=0).tolist()
                                  for m in measures}},
         "timing": _timing(trials),
-        "per_trial": [{"file": os.path.relpath(t.path, run_dir), "seed": t.seed,
+        "per_trial": [{"file": os.path.relpath(t.path, run_dir), "seed": t.seed, "label": t.label,
                        "waves_valid": bool(t.waves["valid"]), ABRUPT: t.abrupt_changes,
                        "exploration": t.exploration, "late_pct": t.late_pct} for t in trials],
     }
@@ -99,11 +107,21 @@ def _published(reference: dict) -> dict:
             "late_pct": published.late_values(reference)}
 
 
+def _inputs(summaries: list[TrialSummary]) -> dict:
+    """How many trials were read from what: a summary beside its trial file, of that same
+    trial, stands for it (the same numbers, without reading the trial file's arrays)."""
+    files = sum(s.source == s.path for s in summaries)
+    beside = sum(s.source != s.path and s.path.is_file() for s in summaries)
+    return {"trial_files": files, "summaries": len(summaries) - files,
+            "summaries_beside_trial_files": beside}
+
+
 def build_report(summaries: list[TrialSummary], run_dir: Path) -> dict:
     check_comparable(summaries)
+    summaries, rows = by_configuration(summaries)
     groups = group(summaries)
     bias = load_bias()
-    conditions = {c: _condition_entry(trials, run_dir, bias) for c, trials in groups.items()}
+    conditions = {c: _condition_entry(trials, run_dir, bias, rows[c]) for c, trials in groups.items()}
     measures = list(summaries[0].exploration) + [ABRUPT]
     samples = {c: {**{m: [t.exploration[m] for t in trials] for m in measures[:-1]},
                    ABRUPT: [t.abrupt_changes for t in trials]} for c, trials in groups.items()}
@@ -117,17 +135,59 @@ def build_report(summaries: list[TrialSummary], run_dir: Path) -> dict:
         "tests": pairwise(samples, measures),
         "published": _published(load_reference()),
         "waves_rule": WAVES_RULE,
-        "inputs": {"trial_files": sum(s.source == s.path for s in summaries),
-                   "summaries": sum(s.source != s.path for s in summaries)},
+        "inputs": _inputs(summaries),
+        "missing": planned_missing(run_dir, summaries),
         "timing": _timing(summaries),
     }
     report["findings"] = findings.findings(report)
     return report
 
 
+def owned(out: Path) -> set[str]:
+    """The files of an earlier report in ``out``: its report.json, report.md and the
+    figures its report.json lists (what regenerating the report replaces freely)."""
+    old = read_json_dict(out / "report.json")
+    if old is None or not {"conditions", "world", "waves_rule"} <= set(old):
+        return set()
+    made = old.get("figures") if isinstance(old.get("figures"), dict) else {}
+    return {"report.md", "report.json", *(f for fs in made.values() if isinstance(fs, list) for f in fs)}
+
+
+def planned_missing(run_dir: Path, read: list[TrialSummary]) -> list[dict]:
+    """The trials that a run's manifest under ``run_dir`` planned and that are not among
+    those read: an interrupted run, or failed trials. [] where there is no manifest."""
+    have = {t.path.resolve() for t in read}
+    missing = []
+    for manifest in sorted(run_dir.rglob(MANIFEST)):
+        doc = read_json_dict(manifest)
+        entries = doc.get("trials") if doc else None
+        if not isinstance(entries, list):
+            continue
+        for entry in entries:
+            if not isinstance(entry, dict) or not isinstance(entry.get("file"), str):
+                continue
+            path = manifest.parent / entry["file"]
+            if path.resolve() in have:
+                continue
+            status = str(entry.get("status", "?"))
+            if path.exists():
+                status = "its file is there but could not be analysed (see the skipped files)"
+            elif status == "failed":
+                status = f"failed: {entry.get('error') or 'no error recorded'}"
+            elif status == "done":
+                status = "done, but its file is not there any more"
+            elif status in ("pending", "running"):
+                status = "not run" if status == "pending" else "running when the manifest was last written"
+            missing.append({"file": os.path.relpath(path, run_dir), "label": entry.get("label"),
+                            "seed": entry.get("seed"), "status": status,
+                            "manifest": os.path.relpath(manifest, run_dir),
+                            "run_finished": bool(doc.get("finished"))})
+    return missing
+
+
 def analyze(run_dir: str | os.PathLike, out: str | os.PathLike | None = None,
             skip_bad: bool = False, files: list | None = None,
-            sensitivity: str | os.PathLike | None = None) -> dict:
+            sensitivity: str | os.PathLike | None = None, overwrite: bool = False) -> dict:
     """Analyse every trial under ``run_dir`` (recursively: trial files, or their summaries
     where the trial files are absent), or only ``files`` (a suite's planned trials), and
     write report.json, report.md and the figures into ``out`` (default ``run_dir``).
@@ -136,8 +196,14 @@ def analyze(run_dir: str | os.PathLike, out: str | os.PathLike | None = None,
 
     Trials of different lengths or worlds are refused (ValueError naming them); so are
     unreadable or incomplete files, unless ``skip_bad``, which lists them in the report.
+    A run's manifest under ``run_dir`` says which trials were planned: the missing ones
+    are listed at the top of the report (``report["missing"]``). Files in ``out`` that the
+    report would replace must be an earlier report's own (``owned``), unless ``overwrite``.
     """
     run_dir = Path(run_dir)
+    target = Path(out) if out is not None else run_dir
+    check_folder(target, "the report's folder")
+    check_replaceable(target, REPORT_FILES, owned(target), "the report's folder", overwrite)
     files = find_inputs(run_dir) if files is None else [Path(f) for f in files]
     if not files:
         raise ValueError(f"no trial files ({PATTERN}) or summaries under {run_dir}")
@@ -149,8 +215,9 @@ def analyze(run_dir: str | os.PathLike, out: str | os.PathLike | None = None,
     if not summaries:
         raise ValueError(f"no readable trial file under {run_dir}: " + "; ".join(skipped))
     report = build_report(summaries, run_dir)
+    summaries, _ = by_configuration(summaries)       # the figures name the rows as the report does
     report["skipped"] = skipped
-    out = Path(out) if out is not None else run_dir
+    out = target
     out.mkdir(parents=True, exist_ok=True)
     made, notes = figures.make_all(summaries, report, out)
     if sens_trials is not None:

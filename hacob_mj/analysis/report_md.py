@@ -117,11 +117,51 @@ def _sensitivity(report: dict) -> list[str]:
 
 def _inputs(report: dict) -> list[str]:
     i, t = report["inputs"], report["timing"]
-    line = (f"Read {i['trial_files']} trial file(s) and {i['summaries']} summary file(s). "
+    beside = i.get("summaries_beside_trial_files", 0)
+    parts = [f"{i['trial_files']} from their trial files"]
+    if beside:
+        parts.append(f"{beside} from the summaries beside their trial files (a summary of the same trial "
+                     "stands for its file: the same numbers, without reading the file's arrays)")
+    parts.append(f"{i['summaries'] - beside} from summaries alone (no trial file)")
+    line = (f"Read {i['trial_files'] + i['summaries']} trial(s): " + ", ".join(parts) + ". "
             f"The trials took {t['wall_time_s'] / 3600:.2f} h of wall time")
     line += (f" and {t['cpu_time_s'] / 3600:.2f} h of CPU time" if t["cpu_time_s"] is not None else "")
     line += f" ({t['trials_timed']} trials timed)."
     return [line, ""]
+
+
+def _incomplete(report: dict) -> list[str]:
+    """First in the report: planned trials it lacks, and files it could not read."""
+    lines = []
+    missing = report.get("missing") or []
+    if missing:
+        manifests = sorted({m["manifest"] for m in missing})
+        unfinished = any(not m["run_finished"] for m in missing)
+        lines += [f"**Incomplete: {len(missing)} trial(s) that the run planned ({', '.join(manifests)}) are "
+                  "not in this report**" + (" (the run did not finish: rerun it to resume)" if unfinished else "")
+                  + ":", ""]
+        lines += [f"- `{m['file']}` ({m['label']}, seed {m['seed']}): {m['status']}" for m in missing] + [""]
+    if report.get("skipped"):
+        lines += [f"**{len(report['skipped'])} file(s) skipped** (unreadable, incomplete, too short or repeated):", ""]
+        lines += [f"- {s}" for s in report["skipped"]] + [""]
+    return lines
+
+
+def _rows(report: dict) -> list[str]:
+    """What each row pools: one configuration (world, iterations and every condition
+    field), whatever labels its trials carry."""
+    lines = ["## Rows", "",
+             "Each row is one configuration: the trials' world and length (the same for the whole report) and "
+             "every field of the condition, as each trial recorded it. A row named `X+key=value` is condition "
+             "X with those fields changed from its defaults; trials of different configurations are never "
+             "pooled, whatever their labels.", "",
+             "| row | condition | changes | labels | trials | seeds |", "| --- | --- | --- | --- | ---: | --- |"]
+    from ..experiment.suite_file import format_seeds
+    for name, c in report["conditions"].items():
+        changes = ", ".join(f"{k}={v}" for k, v in c.get("changes", {}).items()) or "none"
+        lines.append(f"| {name} | {c['condition']} | {changes} | {', '.join(c.get('labels', []))} "
+                     f"| {c['trials']} | {format_seeds(c['seeds'])} |")
+    return lines + [""]
 
 
 def render_markdown(report: dict) -> str:
@@ -133,7 +173,8 @@ def render_markdown(report: dict) -> str:
         f"{report['iterations']} iterations after a {report['bootstrap']}-iteration bootstrap per trial; "
         f"{sum(c['trials'] for c in conds.values())} trials.", "",
     ]
-    lines += _inputs(report) + _findings(report) + _table1(report) + _exploration(report)
+    lines += _incomplete(report) + _inputs(report) + _rows(report)
+    lines += _findings(report) + _table1(report) + _exploration(report)
     lines += _fig5_tests(report, fig5_pairs(list(conds))) + _late(report)
     if report.get("sensitivity"):
         lines += _sensitivity(report)
@@ -149,6 +190,4 @@ def render_markdown(report: dict) -> str:
                 lines += [f"![{name}]({png[0]})", ""]
     if report.get("notes"):
         lines += ["## Notes", ""] + [f"- {n}" for n in report["notes"]] + [""]
-    if report.get("skipped"):
-        lines += ["## Skipped files", ""] + [f"- {s}" for s in report["skipped"]] + [""]
     return "\n".join(lines)

@@ -4,12 +4,15 @@ beside them or into another folder with the same layout (``results/<study>/summa
 Idempotent: a summary already there for the same trial is left as it is; one beside its
 trial file is copied rather than recomputed. Everything is checked before anything is
 written: a summary in ``out`` of a *different* trial at the same place (another world,
-other iterations) is refused unless ``overwrite``. Summaries under ``run_dir`` whose
+other iterations), or a file there that is not a summary at all, is refused unless
+``overwrite`` (a summary of the same trial in another format version is rewritten). Summaries under ``run_dir`` whose
 trial file is absent are copied too, so folders of summaries can be merged.
 """
 from __future__ import annotations
 
+import json
 import os
+import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -34,6 +37,18 @@ def _identity(path: Path) -> str | None:
         return sfile.identity(sfile.load(path).meta["trial"])
     except (ValueError, FileNotFoundError):
         return None
+
+
+def _same_trial_other_version(path: Path, want: str) -> bool:
+    """Whether ``path`` is a summary of the trial ``want`` that this version does not read
+    (another format version): rewriting it from the trial file loses nothing."""
+    try:
+        with trial_log.open_npz(path, "trial summary") as data:
+            meta = json.loads(str(data["meta"])) if "meta" in data.files else None
+    except (ValueError, OSError, zipfile.BadZipFile, EOFError, KeyError):
+        return False
+    return (isinstance(meta, dict) and meta.get("format") == sfile.FORMAT and isinstance(meta.get("trial"), dict)
+            and sfile.identity(meta["trial"]) == want)
 
 
 def summarize(run_dir: str | os.PathLike, out: str | os.PathLike | None = None, *, overwrite: bool = False,
@@ -67,15 +82,18 @@ def summarize(run_dir: str | os.PathLike, out: str | os.PathLike | None = None, 
             beside = sfile.summary_path(path)         # copied if it is this trial's, else reduced
             source = beside if beside != dest and _identity(beside) == want else None
         have = _identity(dest) if dest.exists() else None
-        if have == want:
+        if have == want and have is not None:
             result.kept.append(dest)
-        elif have is not None and not overwrite:
+        elif not dest.exists() or overwrite or _same_trial_other_version(dest, want):
+            plan.append((path, source, dest))
+        elif have is not None:
             conflicts.append(f"{dest} summarises another trial than {path}")
         else:
-            plan.append((path, source, dest))
+            conflicts.append(f"{dest} is not a trial summary (a file of someone else's, or a broken one)")
     if conflicts:
-        raise ValueError(f"{len(conflicts)} summary file(s) in {out} belong to other trials, e.g. {conflicts[0]}; "
-                         "use another --out, or --overwrite to replace them")
+        raise ValueError(f"{len(conflicts)} summary file(s) in {out} belong to other trials or are not summaries: "
+                         + "; ".join(conflicts[:3]) + ("; ..." if len(conflicts) > 3 else "")
+                         + "; use another --out, or --overwrite to replace them")
     bar = None
     if progress and plan:
         from tqdm import tqdm

@@ -58,9 +58,17 @@ def synthetic_log(codes, *, env: str = "planar_tools_kinematic", condition: str 
         babbling_module=np.where(np.arange(n) < bootstrap, -1, 1), interests=interests,
         tool_iteration=np.asarray(it), tool_goal=np.asarray(goal), tool_choice=np.asarray(choice),
         meta={"version": 1, "env": env, "condition": condition, "seed": seed,
-              "iterations": n - bootstrap, "bootstrap": bootstrap, "config": {"synthetic": True},
+              "iterations": n - bootstrap, "bootstrap": bootstrap, "config": _config(condition, bootstrap),
               "modules": [1] if flat else [m.number for m in spec.hierarchy][:k]},
     )
+
+
+def _config(condition: str, bootstrap: int) -> dict:
+    """The configuration a real trial of ``condition`` records (so that the report names
+    its row after the condition), with this bootstrap."""
+    from ..agent.conditions import CONDITIONS
+    base = CONDITIONS[condition].as_dict() if condition in CONDITIONS else {"name": condition}
+    return {**base, "bootstrap": bootstrap}
 
 
 def waves_codes(n: int, stick_start: int, object_start: int, stick_pct: float = 25.0,

@@ -9,8 +9,9 @@ label, seed, iterations, configuration, version), only its meta is.
 """
 from __future__ import annotations
 
+import json
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -24,8 +25,8 @@ from .abrupt import trial_abrupt_changes
 PATTERN = "trial-*.npz"
 BOX, BOX_AUTHORS = "box", "box_authors"
 
-__all__ = ["PATTERN", "TrialSummary", "UnusableTrial", "check_comparable", "find_inputs", "find_trial_files",
-           "from_summary", "load_summaries"]
+__all__ = ["PATTERN", "TrialSummary", "UnusableTrial", "by_configuration", "check_comparable", "config_changes",
+           "find_inputs", "find_trial_files", "from_summary", "load_summaries", "row_name"]
 
 
 @dataclass
@@ -34,7 +35,8 @@ class TrialSummary:
     source: Path                   # the file read: the trial file or its summary
     summary: sfile.Summary
     env: str
-    condition: str                 # the suite's label (the condition name unless relabelled)
+    condition: str                 # the row: the label as read; by_configuration renames it after the
+                                   # configuration (the condition, plus what it changes: H-P-AMB+k=5)
     base_condition: str            # the learner's condition name
     seed: int
     iterations: int
@@ -49,6 +51,7 @@ class TrialSummary:
     exploration_curve: dict[str, np.ndarray]
     late_pct: dict[str, float]
     timing: dict | None
+    label: str = ""                # the suite's label as recorded (the condition name unless relabelled)
 
     @property
     def meta(self) -> dict:
@@ -84,7 +87,7 @@ def from_summary(summary: sfile.Summary, path: Path, source: Path) -> TrialSumma
         abrupt_changes=trial_abrupt_changes(pct), waves=criteria(centres, *pct),
         exploration={m: int(c[-1]) for m, c in curves.items()}, exploration_at=at, exploration_curve=curves,
         late_pct={name: float(late_counts[k] / late["episodes"] * 100.0) for k, name in enumerate(spec["categories"])},
-        timing=meta.get("timing"),
+        timing=meta.get("timing"), label=str(trial.get("label", trial["condition"])),
     )
 
 
@@ -149,9 +152,10 @@ def load_summaries(files: list[Path], skip_bad: bool = False) -> tuple[list[Tria
         except UnusableTrial as err:
             bad.append(str(err))
             continue
-        key = sfile.identity(t.meta["trial"])
+        key = same_trial_key(t.meta["trial"])
         if key in seen:
-            bad.append(f"{path}: the same trial as {seen[key]} (world, condition, seed, iterations, configuration)")
+            bad.append(f"{path}: the same trial as {seen[key]} (world, seed, iterations, configuration; "
+                       "a label does not make another trial)")
             continue
         seen[key] = path
         out.append(t)
@@ -170,3 +174,85 @@ def check_comparable(summaries: list[TrialSummary]) -> None:
         if len(groups) > 1:
             lines = [f"{key}: {', '.join(names)}" for key, names in sorted(groups.items(), key=lambda kv: str(kv[0]))]
             raise ValueError(f"trials of different {what} cannot be compared in one report:\n  " + "\n  ".join(lines))
+
+
+def same_trial_key(trial_meta: dict) -> str:
+    """What makes two trials one trial in a report: the trial's identity but its label and
+    the package version (a trial is a pure function of world, configuration, seed and
+    iterations; one run under two labels is still one trial)."""
+    meta = {k: v for k, v in json.loads(sfile.identity(trial_meta)).items() if k not in ("label", "version")}
+    return json.dumps(meta, sort_keys=True)
+
+
+def _canonical(value) -> str:
+    return json.dumps(value, sort_keys=True)
+
+
+def config_changes(config: dict, reference: dict | None) -> dict:
+    """The fields of ``config`` that differ from ``reference`` (its condition's defaults),
+    in key order; ``name`` is not a field that changes anything."""
+    if reference is None:
+        return {}
+    return {k: v for k, v in sorted(config.items())
+            if k != "name" and _canonical(v) != _canonical(reference.get(k))}
+
+
+def row_name(condition: str, changes: dict) -> str:
+    """``H-P-AMB`` or ``H-P-AMB+k=5+epsilon=0.3``: the condition and what it changes, as
+    the sensitivity suites label their variants."""
+    return condition + "".join(f"+{k}={v if isinstance(v, str) else _canonical(v)}" for k, v in changes.items())
+
+
+def _defaults(condition: str) -> dict | None:
+    """The configuration of the named condition without overrides, or None where this
+    process cannot build it (a Condition made in a script, say)."""
+    from ..agent.conditions import CONDITIONS, make_condition
+    if condition in CONDITIONS:
+        return CONDITIONS[condition].as_dict()
+    try:
+        return make_condition(condition).as_dict()
+    except (KeyError, ValueError, TypeError):
+        return None
+
+
+def by_configuration(summaries: list[TrialSummary]) -> tuple[list[TrialSummary], dict[str, dict]]:
+    """One row per recorded configuration (a report compares trials of one world and one
+    length: ``check_comparable``), whatever the labels say: each trial renamed after its
+    row (``row_name``: the condition, plus the fields its configuration changes from the
+    condition's defaults), and per row what it holds (condition, changes, configuration,
+    labels). Where a condition's defaults are unknown here, its most common configuration
+    stands for them."""
+    configs: dict[str, dict[str, list[TrialSummary]]] = {}
+    for t in summaries:
+        configs.setdefault(t.base_condition, {}).setdefault(_canonical(t.config), []).append(t)
+    named: dict[str, str] = {}             # canonical configuration -> row
+    rows: dict[str, dict] = {}
+    for condition, groups in configs.items():
+        reference = _defaults(condition)
+        if reference is None:
+            reference = json.loads(min(groups, key=lambda c: (-len(groups[c]), c)))
+        by_name: dict[str, list[str]] = {}
+        for key in sorted(groups, key=lambda c: (-len(groups[c]), c)):     # the largest first
+            by_name.setdefault(row_name(condition, config_changes(groups[key][0].config, reference)), []).append(key)
+        for name, keys in by_name.items():
+            first = json.loads(keys[0])
+            for i, key in enumerate(keys):
+                # configurations that differ only in fields one of them lacks (recorded by another
+                # version, say): the later ones are named by what they change from the first
+                config = groups[key][0].config
+                changes = config_changes(config, reference)
+                row = name
+                if i:
+                    extra = {k: config.get(k) for k in sorted(set(config) | set(first))
+                             if k != "name" and _canonical(config.get(k)) != _canonical(first.get(k))}
+                    row = row_name(name, extra)
+                    changes = {**changes, **extra}
+                    while row in rows or row in by_name:
+                        row += f"#{i + 1}"
+                named[key] = row
+                trials = groups[key]
+                rows[row] = {"condition": condition, "changes": changes, "config": config,
+                             "labels": sorted({t.label for t in trials}), "trials": len(trials),
+                             "seeds": sorted(t.seed for t in trials)}
+    renamed = [replace(t, condition=named[_canonical(t.config)]) for t in summaries]
+    return renamed, rows

@@ -1,14 +1,26 @@
 """``hacob-mj analyze RUN_DIR [--out DIR]``: the paper's measures, tests and figures for
 every trial under RUN_DIR, from its trial file or its summary (report.md, report.json,
-fig*.png/pdf), with the sensitivity suites' table and figure given ``--sensitivity``."""
+fig*.png/pdf), with the sensitivity suites' table and figure given ``--sensitivity``.
+
+One row per configuration: trials are grouped by the configuration they recorded, not by
+their labels, and a variant is named after what it changes (``H-P-AMB+k=5``). Planned
+trials that a run's manifest lists and the folder lacks are named at the top of the report,
+and the exit code is then 1. An earlier report in DIR is replaced; any other file the
+report would replace is refused unless ``--overwrite``."""
 from __future__ import annotations
+
+import sys
 
 
 def add_parser(sub) -> None:
-    p = sub.add_parser("analyze", help="measures, statistics and figures of the trials under a run directory")
+    p = sub.add_parser("analyze", help="measures, statistics and figures of the trials under a run directory",
+                       description=__doc__.split("\n\n")[0])
     p.add_argument("run_dir", metavar="RUN_DIR",
                    help="directory searched recursively for trial-*.npz and their summaries (trial-*.summary.npz)")
     p.add_argument("--out", metavar="DIR", help="where to write the report and figures (default: RUN_DIR)")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace files in DIR named as the report's (report.md, report.json, figures) that an "
+                        "earlier report there did not write (default: refuse)")
     p.add_argument("--skip-bad", action="store_true",
                    help="analyse the readable trials and list unreadable or incomplete ones in the report "
                         "(default: refuse, naming them)")
@@ -23,12 +35,14 @@ def main(args) -> int:
 
     if args.out and Path(args.out).exists() and not Path(args.out).is_dir():
         raise ValueError(f"--out {args.out} is a file; the report goes into a folder")
-    report = analyze(args.run_dir, args.out, skip_bad=args.skip_bad, sensitivity=args.sensitivity)
+    report = analyze(args.run_dir, args.out, skip_bad=args.skip_bad, sensitivity=args.sensitivity,
+                     overwrite=args.overwrite)
     out = Path(args.out or args.run_dir)
-    print(f"{'condition':<14} {'trials':>6} {'waves':>6} {'abrupt':>7}  late hand/stick/object %")
+    width = max(14, *(len(name) for name in report["conditions"]))
+    print(f"{'row':<{width}} {'trials':>6} {'waves':>6} {'abrupt':>7}  late hand/stick/object %")
     for name, c in report["conditions"].items():
         late = c["behaviour_late_pct"]
-        print(f"{name:<14} {c['trials']:>6} {c['waves_valid']:>6} {c['abrupt_changes_median']:>7g}  "
+        print(f"{name:<{width}} {c['trials']:>6} {c['waves_valid']:>6} {c['abrupt_changes_median']:>7g}  "
               f"{late['hand']:.1f}/{late['stick']:.1f}/{late['object']:.1f}")
     for f in report["findings"]:
         print(f"{f['finding']}: {f['verdict']}")
@@ -36,4 +50,10 @@ def main(args) -> int:
         print(f"skipped: {bad}")
     print(f"wrote {out / 'report.md'}, {out / 'report.json'} and "
           f"{sum(len(v) for v in report['figures'].values())} figure files")
+    missing = report.get("missing", [])
+    if missing:
+        print(f"incomplete: {len(missing)} planned trial(s) are not in the report (listed at its top):", file=sys.stderr)
+        for m in missing:
+            print(f"  missing: {m['file']} ({m['status']})", file=sys.stderr)
+        return 1
     return 0

@@ -1,6 +1,8 @@
 """Atomic file writes: a temporary file in the target's folder, fsync, then rename.
 
 A reader (or a resumed run) sees either the old file or the whole new one, never a part.
+The checks the commands make before any long work live here too: that an output can be
+written where it was asked for, and that it replaces nothing a user owns.
 """
 from __future__ import annotations
 
@@ -53,6 +55,60 @@ def check_writable(path: str | os.PathLike, what: str = "output") -> Path:
     if not os.access(folder, os.W_OK | os.X_OK):
         raise ValueError(f"{what} {path}: cannot write in {folder} (permission denied)")
     return path
+
+
+def check_folder(path: str | os.PathLike, what: str = "output folder") -> Path:
+    """Raise ValueError, before any long work, if a folder cannot be made or written at
+    ``path``: it is a file, a parent is a file, or the nearest existing folder is not
+    writable (bad input, not a file-system failure: the user named the wrong place)."""
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise ValueError(f"{what} {path} is a file, not a folder")
+    folder = path
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent
+    if not folder.is_dir():
+        raise ValueError(f"{what} {path}: {folder} is a file, not a folder")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise ValueError(f"{what} {path}: cannot write in {folder} (permission denied)")
+    return path
+
+
+def check_new_files(paths, what: str = "--out", overwrite: bool = False) -> None:
+    """Refuse (ValueError) to replace any existing file of ``paths`` unless ``overwrite``:
+    a file a user asked for may hold something of theirs. Called before any long work."""
+    if overwrite:
+        return
+    there = [Path(p) for p in paths if Path(p).exists()]
+    if there:
+        raise ValueError(f"{what}: {', '.join(map(str, there))} already exist{'s' if len(there) == 1 else ''}; "
+                         "hacob-mj does not replace a file unless asked: give another name, or --overwrite")
+
+
+def check_replaceable(folder: str | os.PathLike, names, owned, what: str, overwrite: bool = False) -> None:
+    """Refuse (ValueError) to write any file ``names`` into ``folder`` where a file of that
+    name exists and is not in ``owned`` (the files an earlier output of this command there
+    recorded as its own, which are regenerated freely), unless ``overwrite``."""
+    if overwrite:
+        return
+    folder = Path(folder)
+    foreign = sorted(name for name in names if name not in owned and (folder / name).exists())
+    if foreign:
+        one = len(foreign) == 1
+        raise ValueError(f"{what} {folder}: {', '.join(foreign)} already exist{'s' if one else ''} and hacob-mj "
+                         f"did not write {'it' if one else 'them'} there (no earlier output of this command lists "
+                         f"{'it' if one else 'them'}); give another folder, or --overwrite to replace "
+                         f"{'it' if one else 'them'}")
+
+
+def read_json_dict(path: str | os.PathLike) -> dict | None:
+    """The JSON object in ``path``, or None if there is none readable (missing, not JSON,
+    not an object)."""
+    try:
+        data = json.loads(Path(path).read_text())
+    except (OSError, ValueError):
+        return None
+    return data if isinstance(data, dict) else None
 
 
 def write_json_atomic(path: str | os.PathLike, obj) -> Path:
