@@ -2,10 +2,12 @@
 defines ``add_parser(subparsers)`` (which sets ``func``); this module only dispatches, so
 sub-commands are added without touching the others.
 
-Exit codes: 0 success; 1 a suite with failed trials; 2 bad input (arguments, names,
-files, suites: the message names the problem); 3 no off-screen rendering back end
-(render); 4 a file-system error (disk full, permissions); 5 an unstable simulation
-(``SimulationError``); 130 a suite run interrupted (run).
+Exit codes: 0 success; 1 a suite with failed trials, or a report that lacks planned
+trials (analyze); 2 bad input (arguments, names, files, suites, output paths, an existing
+file without --overwrite, a trial too big for memory: the message names the problem);
+3 no off-screen rendering back end (render); 4 a file-system error (disk full,
+permissions); 5 an unstable simulation (``SimulationError``); 130 a suite run interrupted
+(run).
 """
 from __future__ import annotations
 

@@ -17,9 +17,9 @@ gallery() {
     "$BIN/hacob-mj" trial --env "$1" --condition H-P-AMB --iterations "$2" --seed "$3" \
         --out "$trial" --no-progress
     for event in grasp ball box; do
-        "$BIN/hacob-mj" render --trial "$trial" --event "first-$event" --out "renders/$4first_$event.png"
+        "$BIN/hacob-mj" render --trial "$trial" --event "first-$event" --out "renders/$4first_$event.png" --overwrite
     done
-    "$BIN/hacob-mj" render --trial "$trial" --event "first-$5" --out "renders/$4first_$5.gif" \
+    "$BIN/hacob-mj" render --trial "$trial" --event "first-$5" --out "renders/$4first_$5.gif" --overwrite \
         --width 240 --height 240
 }
 

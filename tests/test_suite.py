@@ -344,3 +344,43 @@ def test_sigkill_mid_run_then_resume_gives_the_same_bytes(tmp_path):
     assert resumed.ok and resumed.reused == len(present) and resumed.done == 10 - len(present)
     assert files(out) == want
     assert not list(out.glob("*/.*.tmp"))
+
+
+def test_every_broken_file_to_rerun_is_named(tmp_path):
+    import pickle
+    out = tmp_path / "run"
+    run(make_suite(), out)
+    (out / "A/trial-1.npz").write_bytes(pickle.dumps("not a trial"))
+    (out / "B/trial-2.npz").write_bytes(b"")
+    said = []
+    again = S.run_suite(make_suite(), out, trial_ref=FAKE, config_of=fake_config, progress=False,
+                        echo=said.append, workers=2)
+    assert (again.done, again.reused) == (2, 4)
+    broken = next(text for text in said if "broken" in text).splitlines()
+    assert broken[0] == "2 broken trial file(s) will be rerun:"
+    assert broken[1] == (f"  {out / 'A/trial-1.npz'}: not a trial file: not an .npz archive (numpy could only "
+                         "try to read it as a pickle, which hacob-mj never does)")
+    assert broken[2].startswith(f"  {out / 'B/trial-2.npz'}: ")
+
+
+def test_a_script_that_runs_a_suite_unguarded_is_told_what_is_missing(tmp_path):
+    """Worker processes import the main script again ('spawn'): one that starts a suite at
+    its top level starts it again in each worker, which dies. The error says so."""
+    import subprocess
+    import sys
+    script = tmp_path / "unguarded.py"
+    script.write_text(
+        "from pathlib import Path\n"
+        "from hacob_mj.cli import main\n"
+        "Path('one.toml').write_text('world = \"planar_tools_kinematic\"\\niterations = 20\\ntrials = 1\\n'\n"
+        "                            'conditions = [\"F-RmB\"]\\n')\n"
+        "raise SystemExit(main(['run', 'one.toml', '--out', 'runs/one', '--workers', '1', '--no-progress',\n"
+        "                       '--no-report']))\n")
+    proc = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 1, proc.stderr
+    assert (f"failed: F-RmB/trial-0.npz: worker process died while starting, before running any trial (exit code "
+            f"2): worker processes start by importing the main module {script} again ('spawn'); if it runs a suite, "
+            "or anything else, at its top level, put that under `if __name__ == \"__main__\":` "
+            "(docs/extending.md)") in proc.stderr
+    manifest = json.loads((tmp_path / "runs" / "one" / "manifest.json").read_text())
+    assert "died while starting" in manifest["trials"][0]["error"]

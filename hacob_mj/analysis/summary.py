@@ -40,6 +40,7 @@ from pathlib import Path
 import numpy as np
 
 from ..experiment.atomic import write_atomic
+from ..experiment.log import open_npz
 
 FORMAT = "hacob-mj trial summary"
 FORMAT_VERSION = 1
@@ -102,7 +103,7 @@ def load(path: str | os.PathLike) -> Summary:
     summary of a version this package reads."""
     path = Path(path)
     try:
-        with np.load(path, allow_pickle=False) as data:
+        with open_npz(path, "trial summary") as data:
             if "meta" not in data.files:
                 raise ValueError(f"{path}: not a trial summary (no meta)")
             meta = json.loads(str(data["meta"]))

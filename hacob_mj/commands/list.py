@@ -6,7 +6,8 @@ import textwrap
 
 
 def add_parser(sub) -> None:
-    p = sub.add_parser("list", help="show worlds, RL environments, conditions and suites")
+    p = sub.add_parser("list", help="show worlds, RL environments, conditions and suites",
+                       description=__doc__.split("\n\n")[0])
     p.set_defaults(func=main)
 
 
@@ -49,6 +50,17 @@ def _gym_environments() -> list[tuple[str, str]]:
     return [(name, text) for name, (_, _, text) in ENVIRONMENTS.items()]
 
 
+MIN_WIDTH = 24       # the name column; wider where a name is longer, so that no name runs into its text
+
+
+def _table(rows) -> None:
+    """Name and text in two columns, the first as wide as its longest name."""
+    rows = list(rows)
+    width = max([MIN_WIDTH, *(len(name) for name, _ in rows)])
+    for name, text in rows:
+        print(f"  {name:{width}s}  {text}".rstrip())
+
+
 def main(args) -> int:
     from .. import envs
     from ..agent import strategies
@@ -67,24 +79,23 @@ def main(args) -> int:
                                ("conditions from the 2016 code's options that the paper did not use:",
                                 [r for r in rows if r[0] in extra])):
         print(heading)
-        for name, text in rows_here:
-            print(f"  {name:24s} {text}".rstrip())
+        _table(rows_here)
     if params:
         print("  overridable parameters (defaults, the same in every condition):")
         print(textwrap.fill(params, width=100, initial_indent="    ", subsequent_indent="    "))
     print("curiosity rules (the condition fields; hacob_mj.agent.strategies.register adds one):")
-    for kind in strategies.KINDS:
-        print(f"  {kind:24s} {', '.join(strategies.names(kind))}")
+    _table((kind, ", ".join(strategies.names(kind))) for kind in strategies.KINDS)
     print("suites (hacob-mj run NAME, or a path to your own .toml):")
+    suites = []
     for name in suite_names():
         try:
             s = load_suite(name)
         except (ValueError, KeyError) as err:
-            print(f"  {name:24s} INVALID: {err}")
+            suites.append((name, f"INVALID: {err}"))
             continue
-        shape = (f"{s.world}, {len(s.conditions)} conditions x {len(s.seeds)} trials x "
-                 f"{s.iterations} iterations")
-        print(f"  {name:24s} {shape}")
+        suites.append((name, f"{s.world}, {len(s.conditions)} conditions x {len(s.seeds)} trials x "
+                             f"{s.iterations} iterations"))
         if s.description:
-            print(f"  {'':24s} {s.description}")
+            suites.append(("", s.description))
+    _table(suites)
     return 0

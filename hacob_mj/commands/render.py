@@ -6,10 +6,12 @@ or the first time something happened). Rendering is off-screen: MUJOCO_GL is set
 """
 from __future__ import annotations
 
+import re
 import sys
 from pathlib import Path
 
 OUTPUTS = {".png": "filmstrip", ".gif": "video", ".mp4": "video"}
+NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)(e[-+]?\d+)?$|^-(inf|infinity|nan)$", re.IGNORECASE)
 EXIT_NO_BACKEND = 3
 
 
@@ -21,6 +23,8 @@ def add_parser(sub) -> None:
         description="Render one episode off-screen (MuJoCo EGL, else OSMesa). A .png is the paper's "
                     "Fig. 1 view: the arm at steps 17, 33 and 50 with earlier poses faded; a .gif "
                     "or .mp4 shows every step.")
+    # '-inf', '-1e-3' are numbers, not options: argparse's own test knows only -1 and -.5
+    p._negative_number_matcher = NUMBER
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--motor", type=float, nargs="+", metavar="M",
                      help="the episode's motor parameters (12 numbers in [-1, 1] for the planar world)")
@@ -32,6 +36,7 @@ def add_parser(sub) -> None:
                        help="with --trial: replay the first iteration where: "
                             + "; ".join(f"{k} = {v}" for k, v in EVENTS.items()))
     p.add_argument("--out", required=True, help="output file: .png (filmstrip), .gif or .mp4")
+    p.add_argument("--overwrite", action="store_true", help="replace --out if it exists (default: refuse)")
     p.add_argument("--world", help="MuJoCo world to render in (default: planar_tools, or the "
                                    "trial's world; a kinematic world's MuJoCo twin)")
     p.add_argument("--width", type=int, default=480, help="pixels per frame (default 480)")
@@ -71,20 +76,29 @@ def _read_input(args):
         m = np.asarray(args.motor, dtype=float)
         if not np.isfinite(m).all():
             raise ValueError(f"--motor values must be finite (the world refuses NaN and inf); got {args.motor}")
-        return args.world or "planar_tools", m, "the given motor vector", None
-    from .. import envs
+        return m
     from ..experiment import log as trial_log
-    from ..render.replay import behaviour_name, check_iteration, find_event
 
     if args.iteration is None and args.event is None:
         raise ValueError("--trial needs --iteration K or --event EVENT")
     path = Path(args.trial)
     if not path.is_file():
         raise FileNotFoundError(f"no trial file {path}")
-    trial = trial_log.load(path)
-    env = trial.meta.get("env")
-    if not env:
+    trial = trial_log.load(path)             # ValueError naming the file if it is not a trial
+    if not trial.meta.get("env"):
         raise ValueError(f"{path}: its meta names no world ('env')")
+    return trial
+
+
+def _episode_source(args, source):
+    """(world name, m, description, logged outcome or None) from the arguments."""
+    if args.motor is not None:
+        return args.world or "planar_tools", source, "the given motor vector", None
+    from .. import envs
+    from ..render.replay import behaviour_name, check_iteration, find_event
+
+    trial, path = source, Path(args.trial)
+    env = trial.meta["env"]
     spec = envs.spec(env)
     if args.event is not None:
         k = find_event(trial.s, spec, args.event)
@@ -107,11 +121,13 @@ def main(args) -> int:
         raise ValueError("--steps and --ghosts are for a .png filmstrip; a video shows every step")
     if out.suffix.lower() == ".mp4" and (args.width % 2 or args.height % 2):
         raise ValueError(f"an .mp4 (H.264) needs an even width and height; got {args.width}x{args.height}")
-    from ..experiment.atomic import check_writable
+    from ..experiment.atomic import check_new_files, check_writable
     check_writable(out, "--out")
+    check_new_files([out], "--out", overwrite=args.overwrite)
+    source = _read_input(args)
     try:
-        backend = ensure_backend()     # first: before anything can import mujoco
-        world_name, m, what, logged = _episode_source(args)
+        backend = ensure_backend()     # before anything can import mujoco
+        world_name, m, what, logged = _episode_source(args, source)
         return _render(args, out, kind, world_name, m, what, logged, backend)
     except RenderBackendError as err:
         print(f"hacob-mj render: error: {err}", file=sys.stderr)

@@ -30,17 +30,18 @@ def add_parser(sub) -> None:
     p.add_argument("--address", metavar="ADDR",
                    help="with --executor ray: the cluster to join ('auto', or host:port); default: a local Ray")
     p.add_argument("--overwrite", action="store_true",
-                   help="replace complete trial files that belong to another plan (other iterations, parameters)")
+                   help="replace complete trial files that belong to another plan (other iterations, parameters), "
+                        "and files named as the report's that an earlier report did not write")
     p.add_argument("--no-report", action="store_true", help="do not write the report at the end")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=main)
 
 
-def _report(out: Path, files: list[Path]) -> int:
+def _report(out: Path, files: list[Path], overwrite: bool) -> int:
     """The report of this suite's trials (not of other files the folder may hold)."""
     from ..analysis.report import analyze
     try:
-        analyze(out, files=[f for f in files if f.exists()])
+        analyze(out, files=[f for f in files if f.exists()], overwrite=overwrite)
     except (ValueError, KeyError, FileNotFoundError) as err:
         print(f"report: error: {err}", file=sys.stderr)
         return 1
@@ -64,6 +65,11 @@ def main(args) -> int:
     if args.iterations is not None:
         suite = suite.with_iterations(args.iterations)
     out = Path(args.out) if args.out else Path("runs") / suite.name
+    if not args.no_report:        # the report comes last: its folder is checked first
+        from ..analysis.report import REPORT_FILES, owned
+        from ..experiment.atomic import check_folder, check_replaceable
+        check_folder(out, "--out")
+        check_replaceable(out, REPORT_FILES, owned(out), "--out (the report)", args.overwrite)
     workers = args.workers
     if workers is None and args.executor == "process":
         workers = available_cores()
@@ -90,5 +96,5 @@ def main(args) -> int:
               file=sys.stderr)
     status = 0 if outcome.ok else 1
     if not args.no_report and outcome.done + outcome.reused > 0:
-        status = max(status, _report(outcome.out_dir, outcome.files))
+        status = max(status, _report(outcome.out_dir, outcome.files, args.overwrite))
     return status

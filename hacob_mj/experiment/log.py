@@ -101,12 +101,27 @@ def save_timing(path: str | os.PathLike, wall_time_s: float, **extra) -> Path:
     return write_json_atomic(timing_path(path), {"wall_time_s": float(wall_time_s), **extra})
 
 
+def open_npz(path: Path, what: str = "trial file"):
+    """``np.load`` of an .npz archive without pickle; ValueError naming the file for
+    anything else (numpy's own messages name none, and suggest unpickling)."""
+    try:
+        data = np.load(path, allow_pickle=False)
+    except ValueError as err:
+        if "pickle" not in str(err):
+            raise ValueError(f"{path}: not a {what} ({err})") from err
+        raise ValueError(f"{path}: not a {what}: not an .npz archive (numpy could only try to read it "
+                         "as a pickle, which hacob-mj never does)") from err
+    if not isinstance(data, np.lib.npyio.NpzFile):
+        raise ValueError(f"{path}: not a {what}: a single .npy array, not an .npz archive")
+    return data
+
+
 def load(path: str | os.PathLike) -> TrialLog:
     """Read a trial file (no pickle). Raises ValueError naming the file if it is not a
     complete trial log."""
     path = Path(path)
     try:
-        with np.load(path, allow_pickle=False) as data:
+        with open_npz(path) as data:
             missing = [name for name in (*ARRAYS, "meta") if name not in data.files]
             if missing:
                 raise ValueError(f"{path}: not a trial log (missing {', '.join(missing)})")
@@ -129,7 +144,7 @@ def read_meta(path: str | os.PathLike) -> dict:
     """The meta of a trial file, without reading its arrays (ValueError if unreadable)."""
     path = Path(path)
     try:
-        with np.load(path, allow_pickle=False) as data:
+        with open_npz(path) as data:
             if "meta" not in data.files:
                 raise ValueError(f"{path}: not a trial log (missing meta)")
             return json.loads(str(data["meta"]))

@@ -74,7 +74,8 @@ def inspect_trial(task: TrialTask, out_dir: Path) -> tuple[str, str]:
     try:
         meta = trial_log.load(path).meta
     except (ValueError, FileNotFoundError) as err:
-        return "broken", str(err)
+        why = str(err)
+        return "broken", why if why.startswith(str(path)) else f"{path}: {why}"
     planned = {"env": task.world, "condition": task.condition, "label": task.label,
                "seed": task.seed, "iterations": task.iterations, "config": task.config}
     for key, want in planned.items():

@@ -58,6 +58,7 @@ def _watch_parent(parent: int) -> None:
 def _worker_main(conn, out_dir: str, trial_ref: str, parent: int) -> None:
     threading.Thread(target=_watch_parent, args=(parent,), daemon=True).start()
     try:
+        conn.send(("ready", None))           # the main module was imported again: see _startup_failure
         while True:
             task = conn.recv()
             if task is None:
@@ -66,6 +67,20 @@ def _worker_main(conn, out_dir: str, trial_ref: str, parent: int) -> None:
             conn.send(("done", execute(task, out_dir, trial_ref, progress)))
     except (KeyboardInterrupt, EOFError, BrokenPipeError):
         return
+
+
+def _startup_failure(exitcode) -> str:
+    """Why a worker died before it could take a trial. A 'spawn' worker first imports the
+    parent's main module again; a script that starts a suite at its top level (no
+    ``if __name__ == "__main__":``) starts it again there, and the worker dies."""
+    import __main__
+    script = getattr(__main__, "__file__", None)
+    text = f"worker process died while starting, before running any trial (exit code {exitcode})"
+    if script:
+        text += (f": worker processes start by importing the main module {script} again ('spawn'); if it "
+                 "runs a suite, or anything else, at its top level, put that under "
+                 "`if __name__ == \"__main__\":` (docs/extending.md); the worker's own error is on stderr")
+    return text
 
 
 class _Worker:
@@ -77,6 +92,7 @@ class _Worker:
             self.proc.start()
         child.close()
         self.task: TrialTask | None = None
+        self.ready = False                   # it said so: it got past importing the main module
 
     def stop(self) -> None:
         with contextlib.suppress(OSError):
@@ -130,7 +146,9 @@ def run_processes(tasks: list[TrialTask], out_dir: Path, events, *, workers: int
                 try:
                     while w.task is not None and w.conn.poll():
                         kind, payload = w.conn.recv()
-                        if kind == "progress":
+                        if kind == "ready":
+                            w.ready = True
+                        elif kind == "progress":
                             events.progress(w.task, payload)
                         else:
                             events.finished(w.task, payload)
@@ -143,9 +161,11 @@ def run_processes(tasks: list[TrialTask], out_dir: Path, events, *, workers: int
                     if w.proc.is_alive():
                         continue
                     if w.task is not None:
+                        error = f"worker process died (exit code {w.proc.exitcode})" if w.ready else \
+                            _startup_failure(w.proc.exitcode)
                         events.finished(w.task, {
                             "status": "failed", "wall_time_s": None, "host": socket.gethostname(),
-                            "error": f"worker process died (exit code {w.proc.exitcode})"})
+                            "error": error})
                         w.task = None
                     live.remove(w)
                     w.conn.close()

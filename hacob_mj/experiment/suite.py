@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Callable
 
 from .. import envs
+from .atomic import check_folder
 from .lock import exclusive_lock
 from .manifest import Tracker
 from .plan import TrialTask, clean_stale_temporaries, inspect_trial, plan, planned_config
@@ -57,6 +58,15 @@ def _summarise(tasks, states, out_dir: Path, progress: bool, echo) -> None:
             bar.close()
 
 
+def _check_memory(suite: Suite, todo, workers: int) -> None:
+    """Refuse before any trial starts if the trials that run at once cannot have their
+    logs in memory here (each would fail alone, after its setup)."""
+    from .memory import check_trial_memory, log_bytes
+    spec = envs.spec(suite.world)
+    biggest = max(todo, key=lambda t: log_bytes(spec, t.episodes, t.config.get("architecture") == "flat"))
+    check_trial_memory(spec, biggest.config, biggest.iterations, "iterations", at_once=min(workers, len(todo)))
+
+
 @dataclass
 class SuiteOutcome:
     out_dir: Path
@@ -90,6 +100,7 @@ def run_suite(suite: Suite, out_dir: str | os.PathLike, *, workers: int | None =
         raise ValueError(f"world {suite.world!r} was registered in this process (envs.register); the trials "
                          "run in worker processes, which start afresh and do not know it: name its factory by "
                          "import path in the suite, world = 'package.module:name' (docs/extending.md)")
+    check_folder(out_dir, "--out")        # a file there is bad input, not a file-system failure
     out_dir = Path(out_dir).resolve()
     tasks = plan(suite, config_of)
     t0 = time.perf_counter()
@@ -103,12 +114,14 @@ def run_suite(suite: Suite, out_dir: str | os.PathLike, *, workers: int | None =
         _summarise(tasks, states, out_dir, progress, echo)
         broken = [why for state, why in states.values() if state == "broken"]
         if broken:
-            echo(f"{len(broken)} broken trial file(s) will be rerun, e.g. {broken[0]}")
+            echo(f"{len(broken)} broken trial file(s) will be rerun:\n  " + "\n  ".join(broken))
         todo = [t for t in tasks if states[t.relpath][0] != "done"]
+        n_workers = workers if workers is not None else (None if executor == "ray" else available_cores())
+        if executor == "process" and trial_ref == DEFAULT_TRIAL and todo:
+            _check_memory(suite, todo, n_workers)
         reused = len(tasks) - len(todo)
         if reused:
             echo(f"{reused} of {len(tasks)} trials already complete in {out_dir}: skipped")
-        n_workers = workers if workers is not None else (None if executor == "ray" else available_cores())
         tracker = Tracker(suite, tasks, states, out_dir, executor=executor, workers=n_workers,
                           progress=progress, echo=echo)
         try:

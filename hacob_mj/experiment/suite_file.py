@@ -70,7 +70,7 @@ class Suite:
     def with_trials(self, n: int) -> "Suite":
         """The suite with ``n`` trials per condition: seeds 0..n-1 for a counted suite, the
         first ``n`` seeds of an explicit list."""
-        n = _positive_int(n, "--trials")
+        n = positive_int(n, "--trials")
         if self.seeds_explicit:
             if n > len(self.seeds):
                 raise ValueError(f"--trials {n}: suite {self.name!r} lists only {len(self.seeds)} seeds")
@@ -80,7 +80,7 @@ class Suite:
         return replace(self, seeds=seeds)
 
     def with_iterations(self, n: int) -> "Suite":
-        return replace(self, iterations=_positive_int(n, "--iterations"))
+        return replace(self, iterations=positive_int(n, "--iterations"))
 
     def with_seeds(self, seeds) -> "Suite":
         """The suite restricted to a slice of its seeds (``parse_seeds``), in the suite's
@@ -131,7 +131,7 @@ def format_seeds(seeds) -> str:
     return ", ".join(parts)
 
 
-def _positive_int(value, what: str) -> int:
+def positive_int(value, what: str) -> int:
     if isinstance(value, bool) or not isinstance(value, int) or value < 1:
         raise ValueError(f"{what} must be a positive integer, got {value!r}")
     return value
@@ -184,6 +184,8 @@ def load_suite(source: str | Path, *,
             data = tomllib.load(fh)
     except tomllib.TOMLDecodeError as err:
         raise SuiteError(f"{path}: malformed TOML: {err}") from err
+    except UnicodeDecodeError as err:     # TOML is UTF-8; the codec's message names no file
+        raise SuiteError(f"{path}: not UTF-8 text, as TOML must be (byte {err.start}: {err.reason})") from err
     return parse_suite(data, path, check_condition=check_condition or _default_condition_check,
                        condition_names=condition_names or _condition_names,
                        world_names=world_names or envs.names)

@@ -31,7 +31,11 @@ PROGRESS_INTERVAL_S = 0.25
 def learner_trial(task: TrialTask, on_progress: Callable[[int], None]):
     """The real trial: ``run_trial`` on the task, its cumulative progress turned into
     increments."""
+    from .. import envs
+    from .memory import check_trial_memory
     from .trial import run_trial
+    # here too, not only in the driver: a Ray node has its own memory
+    check_trial_memory(envs.spec(task.world), task.config, task.iterations, "iterations")
     done_so_far = [0]
 
     def report(done: int, total: int) -> None:
