@@ -1,14 +1,20 @@
 """The docs that cannot drift: every ```python block of the pages in DOCS runs.
 
-Each ``## `` section of a page is one test: its blocks run in order in one namespace, in
-an empty working directory, and a failure points at the page's own line numbers. Only
+Each ``## `` section of a page is one test: its blocks, in order, are saved as one script,
+each block at its own line of the page (so that a traceback gives the page's line
+numbers), and run as ``python section.py`` in an empty working directory, as a reader who
+saves them would run them: under ``__name__ == "__main__"``, with worker processes that
+import the script again (``exec`` or ``python -c`` would hide a missing guard). Only
 fences tagged exactly ``python`` run; any other Python-looking tag (``py``, ``pycon``,
 ``python3``) is refused, so that a block cannot stop running by a typo. To cover a new
 page, add it to DOCS; to make sure a section stays there, add its title to REQUIRED.
 """
 from __future__ import annotations
 
+import os
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -80,10 +86,27 @@ def test_blocks_are_tagged_to_run(doc):
                 f"{doc}:{line}: a ```{tag} block would not run; tag it ```python"
 
 
-@pytest.mark.parametrize("doc, blocks", runnable())
-def test_section_runs(doc, blocks, tmp_path, monkeypatch):
-    monkeypatch.chdir(tmp_path)
-    namespace = {"__name__": "__doc_section__"}
+def script(blocks: list[tuple[int, str]]) -> str:
+    """The blocks as one script, block by block at its first line on the page."""
+    lines: list[str] = []
     for line, src in blocks:
-        # padded so that a traceback gives the page's own line numbers
-        exec(compile("\n" * (line - 1) + src, str(ROOT / doc), "exec"), namespace)
+        lines += [""] * (line - 1 - len(lines))
+        lines += src.split("\n")
+    return "\n".join(lines) + "\n"
+
+
+def test_a_section_is_a_script_with_the_pages_line_numbers():
+    text = "# t\n\n## S\n\n```python\na = 1\n```\nprose\n```python\nassert a == 2\n```\n"
+    (_, blocks), = [(t, b) for t, b in sections(text) if t == "S"]
+    code = script([(line, src) for line, _, src in blocks])
+    assert code.split("\n")[5] == "a = 1" and code.split("\n")[9] == "assert a == 2"
+
+
+@pytest.mark.parametrize("doc, blocks", runnable())
+def test_section_runs(doc, blocks, tmp_path):
+    path = tmp_path / (re.sub(r"\W+", "_", Path(doc).stem) + "_section.py")
+    path.write_text(script(blocks))
+    proc = subprocess.run([sys.executable, str(path)], cwd=tmp_path, capture_output=True, text=True,
+                          env={**os.environ, "PYTHONDONTWRITEBYTECODE": "1"}, timeout=600)
+    # the page's own line numbers: the script's are the page's
+    assert proc.returncode == 0, f"{doc} as a script:\n{proc.stderr.replace(str(path), doc)}"
