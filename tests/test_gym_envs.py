@@ -224,3 +224,40 @@ def test_core_package_needs_no_gymnasium():
     assert done.returncode == 0, done.stderr
     assert "ERR hacob_mj.gym needs Gymnasium, an optional extra: pip install 'hacob-mj[gym]'" in done.stdout
     assert "(not installed)" in done.stdout and "pip install 'hacob-mj[gym]'" in done.stdout
+
+
+def test_out_of_range_actions_are_clipped_and_said_to_be():
+    """An action outside [-1, 1] is clipped into it, as the world clips motor parameters
+    and the dm_control task its commands; ``info`` says so."""
+    env = gym.make("hacob_mj/PlanarTools-v0", world="planar_tools_kinematic").unwrapped
+    m = np.linspace(-0.9, 0.9, 12)
+    env.reset(seed=0)
+    inside, _, _, _, info = env.step(m)
+    assert info["action_clipped"] is False
+    wild = m.copy()
+    wild[[0, 5]] = [5.0, -7.0]
+    edge = m.copy()
+    edge[[0, 5]] = [1.0, -1.0]
+    env.reset(seed=0)
+    out, _, _, _, info = env.step(wild)
+    assert info["action_clipped"] is True
+    env.reset(seed=0)
+    np.testing.assert_array_equal(out["observation"], env.step(edge)[0]["observation"])
+    steps = gym.make("hacob_mj/PlanarToolsSteps-v0").unwrapped
+    steps.reset(seed=0)
+    far, _, _, _, info = steps.step(np.array([7.0, -5.0, 0.5, 3.0]))
+    assert info["action_clipped"] is True
+    steps.reset(seed=0)
+    near, _, _, _, info = steps.step(np.array([1.0, -1.0, 0.5, 1.0]))
+    assert info["action_clipped"] is False
+    np.testing.assert_array_equal(far["observation"], near["observation"])
+
+
+def test_the_dm_control_task_clips_its_commands():
+    from hacob_mj.envs import dm_env
+    a, b = dm_env("planar_tools"), dm_env("planar_tools")
+    a.reset(), b.reset()
+    for _ in range(3):
+        ta, tb = a.step(np.array([7.0, -5.0, 0.5, 3.0])), b.step(np.array([1.0, -1.0, 0.5, 1.0]))
+    for name in ta.observation:
+        np.testing.assert_array_equal(ta.observation[name], tb.observation[name])

@@ -1,7 +1,8 @@
 """One episode of a world per Gymnasium step: ``hacob_mj/PlanarTools-v0``, ``.../Arm3DTools-v0``.
 
-The action is the world's motor parameters m (12 in 2D, 15 in 3D, in [-1, 1]); the step
-runs ``world.execute(m)``, the episode of the HACOB learner, and the episode ends
+The action is the world's motor parameters m (12 in 2D, 15 in 3D, in [-1, 1]; values
+outside are clipped, as ``world.execute`` clips them, and ``info["action_clipped"]`` says
+so); the step runs ``world.execute(m)``, the episode of the HACOB learner, and the episode ends
 (``terminated``). This is the learner's own setting as a goal-conditioned bandit: a
 policy maps a desired goal to motor parameters.
 

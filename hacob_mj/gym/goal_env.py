@@ -100,9 +100,20 @@ class ToolsGoalEnv(gymnasium.Env):
         return self._obs(observation, outcome), info
 
     def step(self, action):
+        """One step. An action outside ``action_space`` is clipped into it, as the world
+        clips motor parameters and the 2016 code clipped its commands (an agent's Gaussian
+        noise may step out); ``info["action_clipped"]`` says whether it was. Wrong shapes,
+        NaN and inf are refused."""
         if self._done:
             raise gymnasium.error.ResetNeeded("the episode is over: call reset() before step()")
-        observation, outcome, terminated, info = self._advance(action)
+        action = np.asarray(action, dtype=np.float64)
+        if action.shape != self.action_space.shape:
+            raise ValueError(f"an action has shape {self.action_space.shape}; got {action.shape}")
+        if not np.isfinite(action).all():
+            raise ValueError(f"an action must be finite; got {action}")
+        inside = np.clip(action, self.action_space.low, self.action_space.high)
+        observation, outcome, terminated, info = self._advance(inside)
+        info["action_clipped"] = bool((inside != action).any())
         self._done = terminated
         obs = self._obs(observation, outcome)
         reward = float(self.compute_reward(obs["achieved_goal"], obs["desired_goal"], info))

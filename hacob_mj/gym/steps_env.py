@@ -2,9 +2,10 @@
 ``hacob_mj/PlanarToolsSteps-v0``, ``.../Arm3DToolsSteps-v0``.
 
 The action is one control step's commands (4 in 2D, 5 in 3D, in [-1, 1]: joint targets
-in units of pi, then the gripper, open when >= 0); 50 steps make an episode, run by
-``hacob_mj.envs.dm_env(world)`` under the world's rules, and the 50th ends it
-(``terminated``: the outcome is complete).
+in units of pi, then the gripper, open when >= 0; values outside are clipped, as the
+dm_control task clips them, and ``info["action_clipped"]`` says so); 50 steps make an
+episode, run by ``hacob_mj.envs.dm_env(world)`` under the world's rules, and the 50th
+ends it (``terminated``: the outcome is complete).
 
 Observation (a dict, as Gymnasium-Robotics' ``GoalEnv``):
 - ``observation``: the task's observations but the outcome, flattened in its order
