@@ -350,3 +350,36 @@ def test_a_report_replaces_only_its_own_files(tmp_path, capsys):
     (out / "sensitivity.png").write_bytes(b"someone's picture")
     assert cli.main(["analyze", str(run), "--out", str(out)]) == 2
     assert "sensitivity.png already exists" in capsys.readouterr().err
+
+
+def test_fig5_beside_the_authors_exact_quartiles_says_where_ours_differ():
+    from hacob_mj.analysis import published
+    from hacob_mj.analysis.report import against_paper
+    paper = published.FIG5["object"]["H-P-AMB"]
+    assert paper == {"median": 2440.0, "q1": 1995.8, "q3": 2949.3}        # the packaged exact values
+    inside = against_paper(list(range(2300, 2600, 10)), paper)              # 30 trials around 2445
+    assert not inside["median_outside_paper_quartiles"] and not inside["paper_median_outside_ci"]
+    low = against_paper(list(range(1500, 1800, 10)), paper)                 # median 1645
+    assert low["median_outside_paper_quartiles"] and low["paper_median_outside_ci"]
+    # inside the authors' quartiles, yet their median is not in our median's interval
+    tight = against_paper([2100 + i for i in range(30)], paper)
+    assert not tight["median_outside_paper_quartiles"] and tight["paper_median_outside_ci"]
+    few = against_paper([1500, 1510, 1520], paper)                           # no 95 % interval from 3
+    assert few["median_outside_paper_quartiles"] and not few["paper_median_outside_ci"]
+    assert against_paper([1, 2, 3], None) is None
+
+
+def test_the_report_puts_fig5_and_the_dmp_set_beside_the_authors(suite, tmp_path):
+    report = analyze(suite, out=tmp_path)
+    text = (tmp_path / "report.md").read_text()
+    assert "TODO" not in text
+    assert "(DMP set `forestier2017`)" in text and report["dmp"] == "forestier2017"
+    assert "Where our distribution differs from the authors':" in text
+    fig5 = report["published"]["fig5"]
+    for name, c in report["conditions"].items():
+        for m, vs in c["exploration_vs_paper"].items():
+            assert vs["paper"] == fig5[m][c["condition"]]
+    # the comparisons table says, per pair, whether our medians are in the authors' order
+    section = text.split("## Fig. 5's comparisons")[1].split("\n## ")[0]
+    rows = [line for line in section.splitlines() if line.startswith("| object |")]
+    assert rows and all(line.rstrip(" |").endswith(("yes", "**no**", "-")) for line in rows)

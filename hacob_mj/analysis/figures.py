@@ -177,36 +177,47 @@ def fig5(groups, tests, out: Path) -> list[str]:
     for (m, a, b), s in published.FIG5_STARS.items():
         paper_stars[(m, a, b)] = paper_stars[(m, b, a)] = s
     fig, axes = plt.subplots(1, len(measures), figsize=(2.9 * len(measures), 4.6), squeeze=False)
+    conditions = {c: groups[c][0].base_condition for c in names}
     for ax, m in zip(axes[0], measures):
         data = [[t.exploration[m] for t in groups[c]] for c in names]
-        ax.boxplot(data, widths=0.6, medianprops={"color": "#d62728"}, flierprops={"markersize": 3})
-        medians = published.FIG5_MEDIANS.get(m, {})
-        xs = [i + 1 for i, c in enumerate(names) if medians.get(c) is not None]
-        if xs:
-            ax.plot(xs, [medians[names[i - 1]] for i in xs], "kD", ms=5, mfc="none", label="paper's median")
+        ax.boxplot(data, positions=[i + 0.82 for i in range(len(names))], widths=0.32,
+                   medianprops={"color": "#d62728"}, flierprops={"markersize": 3}, manage_ticks=False)
+        # the authors' box beside ours, from their exact median and quartiles (no whiskers:
+        # the figure's values give none)
+        theirs = published.FIG5.get(m, {})
+        stats = [(i + 1.18, theirs[conditions[c]]) for i, c in enumerate(names) if conditions[c] in theirs]
+        if stats:
+            ax.bxp([{"med": q["median"], "q1": q["q1"], "q3": q["q3"], "whislo": q["q1"], "whishi": q["q3"],
+                     "fliers": []} for _, q in stats], positions=[x for x, _ in stats], widths=0.32,
+                   showcaps=False, patch_artist=True, manage_ticks=False,
+                   boxprops={"facecolor": "#d9d9d9", "edgecolor": "#555555"},
+                   medianprops={"color": "black"})
+            ax.plot([], [], "s", color="#d9d9d9", mec="#555555", label="authors (100 trials)")
+            ax.plot([], [], "s", color="white", mec="black", label="ours")
             ax.legend(fontsize=7, frameon=False, loc="best", numpoints=1)
         ax.set_xticks(range(1, len(names) + 1), names, rotation=60, ha="right", fontsize=8)
+        ax.set_xlim(0.4, len(names) + 0.6)
         ax.set_title(MEASURE_TITLES.get(m, m), fontsize=9)
-        values = [v for d in data for v in d] + [medians[names[i - 1]] for i in xs]
+        values = [v for d in data for v in d] + [q[k] for _, q in stats for k in ("q1", "q3")]
         top, bottom = max(values), min(values)
         span = (top - bottom) or max(1.0, abs(top))
         level = top + 0.06 * span
         for a, b in fig5_pairs(names):
             t = lookup.get((m, a, b))
-            theirs = paper_stars.get((m, a, b))
-            if not (t and t["stars"]) and not theirs:
+            their_stars = paper_stars.get((m, a, b))
+            if not (t and t["stars"]) and not their_stars:
                 continue
             xa, xb = names.index(a) + 1, names.index(b) + 1
             label = (t["stars"] if t else "") or "ns"
-            if theirs is not None:
-                label += f" (paper {theirs or 'ns'})"
+            if their_stars is not None:
+                label += f" (paper {their_stars or 'ns'})"
             ax.plot([xa, xa, xb, xb], [level, level + 0.02 * span, level + 0.02 * span, level], c="k", lw=0.8)
             ax.text((xa + xb) / 2, level + 0.025 * span, label, ha="center", va="bottom", fontsize=7)
             level += 0.1 * span
         ax.set_ylim(min(0, bottom), level + 0.05 * span)
     axes[0, 0].set_ylabel("cells reached (boxes: boxes reached)")
-    fig.suptitle("Exploration of the sensory spaces; ours: box plots, Mann-Whitney U (* p<0.05 .. **** p<0.0001)",
-                 fontsize=10)
+    fig.suptitle("Exploration of the sensory spaces: ours (left of each pair) and the authors' (grey: median and "
+                 "quartiles); Mann-Whitney U of ours (* p<0.05 .. **** p<0.0001)", fontsize=10)
     fig.tight_layout()
     return save_figure(fig, out, "fig5_exploration")
 

@@ -17,7 +17,7 @@ from .behaviour import CATEGORIES
 from .calibration import expected_bias, load_bias
 from .published import PAPER_ITERATIONS, PAPER_ORDER, PUBLISHED_TRIALS, TABLE1
 from .report_md import render_markdown
-from .stats import binomial_ci, pairwise
+from .stats import binomial_ci, median_ci, pairwise
 from .trials import PATTERN, TrialSummary, by_configuration, check_comparable, find_inputs, load_summaries
 
 WAVES_RULE = (
@@ -57,6 +57,19 @@ def _quartiles(values) -> dict[str, float]:
     return {"median": float(med), "q1": float(q1), "q3": float(q3)}
 
 
+def against_paper(ours: list[float], paper: dict | None) -> dict | None:
+    """Where our distribution of a Fig. 5 measure differs from the authors': our median
+    outside their quartiles, or their median outside our median's 95 % interval."""
+    if paper is None:
+        return None
+    q = _quartiles(ours)
+    lo, hi, cover = median_ci(ours, CI_LEVEL)
+    return {"paper": paper, "median_ci": [lo, hi], "median_ci_coverage": cover,
+            "median_outside_paper_quartiles": not paper["q1"] <= q["median"] <= paper["q3"],
+            # too few trials for a 95 % interval: no claim either way
+            "paper_median_outside_ci": cover >= CI_LEVEL and not lo <= paper["median"] <= hi}
+
+
 def _rule_bias(condition: str, trials: int, data: dict) -> dict | None:
     b = expected_bias(condition, trials, data)
     return None if b is None else {"bias": b[0], "sd": b[1]}
@@ -82,6 +95,9 @@ def _condition_entry(trials: list[TrialSummary], run_dir: Path, bias: dict, row:
         "bootstrap": trials[0].bootstrap,
         "seeds": [t.seed for t in trials],
         "exploration": {m: _quartiles([t.exploration[m] for t in trials]) for m in measures},
+        "exploration_vs_paper": {m: against_paper([t.exploration[m] for t in trials],
+                                                  published.FIG5.get(m, {}).get(trials[0].base_condition))
+                                 for m in measures if m in published.FIG5},
         "waves_valid": valid,
         "waves_valid_pct": 100.0 * valid / len(trials),
         "waves_valid_ci": list(binomial_ci(valid, len(trials), CI_LEVEL)),
@@ -102,6 +118,7 @@ def _condition_entry(trials: list[TrialSummary], run_dir: Path, bias: dict, row:
 def _published(reference: dict) -> dict:
     return {"trials_per_condition": PUBLISHED_TRIALS, "iterations": PAPER_ITERATIONS, "table1": TABLE1,
             "gr_abrupt_p": published.GR_ABRUPT_P, "fig5_medians": published.FIG5_MEDIANS,
+            "fig5": published.FIG5, "fig5_source": published.FIG5_SOURCE,
             "fig5_sources": published.FIG5_SOURCES,
             "fig5_stars": [{"measure": m, "a": a, "b": b, "stars": s} for (m, a, b), s in published.FIG5_STARS.items()],
             "late_pct": published.late_values(reference)}
@@ -129,6 +146,7 @@ def build_report(summaries: list[TrialSummary], run_dir: Path) -> dict:
     report = {
         "run_dir": str(run_dir),
         "world": first.env,
+        "dmp": first.dmp,
         "iterations": first.iterations,
         "bootstrap": first.bootstrap,
         "conditions": conditions,

@@ -6,7 +6,6 @@ from __future__ import annotations
 from . import published
 from .stats import format_p
 
-TODO = "TODO"        # a published value not transcribed (published.py says which exist)
 MEASURE_NAMES = {"hand": "hand", "stick_1": "stick 1", "stick_2": "stick 2", "object": "object",
                  "box": "boxes (ours)", "box_authors": "boxes (authors' count)"}
 
@@ -54,40 +53,77 @@ def _table1(report: dict) -> list[str]:
 def _exploration(report: dict) -> list[str]:
     conds = report["conditions"]
     measures = list(next(iter(conds.values()))["exploration"])
-    medians = report["published"]["fig5_medians"]
-    lines = ["## Exploration (Fig. 5): median [q1, q3] over trials, paper's median in brackets", "",
+    lines = ["## Exploration (Fig. 5): ours beside the authors', median [q1, q3] over trials", "",
              "Cells of the 100 x 100 grid reached by the final position of each item, and boxes reached. "
              "The authors counted \"no box\" as one of the boxes reached (their F-RmB median of 2 is one "
              "box plus none): *boxes (authors' count)* is ours counted that way, and it is the one put "
-             "beside the paper and drawn in Fig. 5; *boxes (ours)* leaves \"none\" out. "
-             f"{TODO}: a paper median not transcribed from Fig. 5 (its text gives none; sources: "
-             + "; ".join(f"{m}: {s}" for m, s in report["published"]["fig5_sources"].items()) + ").", "",
+             "beside theirs and drawn in Fig. 5; *boxes (ours)* leaves \"none\" out. The authors' "
+             f"values are exact ({report['published'].get('fig5_source', '')}). "
+             "**Bold**: our median lies outside the authors' quartiles; †: the authors' median lies "
+             "outside our median's 95 % interval (distribution-free, from the order statistics).", "",
              "| condition | " + " | ".join(MEASURE_NAMES.get(m, m) for m in measures) + " |",
              "| --- |" + " ---: |" * len(measures)]
+    differ = []
     for name, c in conds.items():
         cells = []
         for m in measures:
             q = c["exploration"][m]
             cell = f"{_fmt(q['median'])} [{_fmt(q['q1'])}, {_fmt(q['q3'])}]"
-            if m in medians and name in medians[m]:
-                pub = medians[m][name]
-                cell += f" ({TODO})" if pub is None else f" ({_fmt(pub)})"
+            vs = c.get("exploration_vs_paper", {}).get(m)
+            if vs is not None:
+                p = vs["paper"]
+                if vs["median_outside_paper_quartiles"]:
+                    cell = f"**{cell}**"
+                mark = " †" if vs["paper_median_outside_ci"] else ""
+                cell += f" / {_fmt(p['median'])} [{_fmt(p['q1'])}, {_fmt(p['q3'])}]{mark}"
+                if vs["median_outside_paper_quartiles"] or vs["paper_median_outside_ci"]:
+                    side = "below" if q["median"] < p["median"] else "above"
+                    differ.append(f"{name}, {MEASURE_NAMES.get(m, m)}: our median {_fmt(q['median'])} is {side} "
+                                  f"the authors' {_fmt(p['median'])} ({q['median'] / p['median']:.2f} of it; "
+                                  f"their quartiles [{_fmt(p['q1'])}, {_fmt(p['q3'])}], our median's 95 % "
+                                  f"interval [{_fmt(vs['median_ci'][0])}, {_fmt(vs['median_ci'][1])}])"
+                                  if p["median"] else f"{name}, {MEASURE_NAMES.get(m, m)}: differs")
             cells.append(cell)
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    lines.append("")
+    if differ:
+        lines += ["Where our distribution differs from the authors':", ""] + [f"- {d}." for d in differ]
+    else:
+        lines.append("Every median lies within the authors' quartiles, and every one of their medians "
+                     "within our median's 95 % interval.")
     return lines + [""]
 
 
 def _fig5_tests(report: dict, pairs) -> list[str]:
-    stars = {(s["measure"], s["a"], s["b"]): s["stars"] for s in report["published"]["fig5_stars"]}
-    lines = ["## Fig. 5's comparisons: Mann-Whitney stars, ours beside the paper's", "",
-             f"Stars: * p<0.05, ** p<0.01, *** p<0.001, **** p<0.0001; blank: not significant. {TODO}: the "
-             "paper's stars for that pair are not transcribed.", "",
-             "| measure | a | b | ours: p | ours | paper |", "| --- | --- | --- | ---: | --- | --- |"]
+    """Our Mann-Whitney tests of Fig. 5's pairs beside the order of the authors' medians (the
+    paper's own stars are not transcribed; its text states two orders, marked)."""
+    fig5 = report["published"].get("fig5", {})
+    lines = ["## Fig. 5's comparisons: our Mann-Whitney tests beside the authors' order", "",
+             "Stars: * p<0.05, ** p<0.01, *** p<0.001, **** p<0.0001; ns: not significant. Authors: the "
+             "order of their medians (exact, Fig. 5); the paper's text states two of these orders "
+             "(marked ‡: H-P-AMB explores the object more than H-RMB; H-P-AMB-CTC stick 2 more than "
+             "H-P-AMB). Agree: our medians are in the authors' order.", "",
+             "| measure | a | b | ours: medians | p | | authors: medians | agree |",
+             "| --- | --- | --- | --- | ---: | --- | --- | --- |"]
     from .figures import FIG5_MEASURES
+    stated = {("object", "H-P-AMB", "H-RMB"), ("object", "H-RMB", "H-P-AMB"),
+              ("stick_2", "H-P-AMB-CTC", "H-P-AMB"), ("stick_2", "H-P-AMB", "H-P-AMB-CTC")}
+    conds = report["conditions"]
+
+    def order(x, y):
+        return ">" if x > y else "<" if x < y else "="
     for t in report["tests"]:
         if t["measure"] in FIG5_MEASURES and ((t["a"], t["b"]) in pairs or (t["b"], t["a"]) in pairs):
-            pub = stars.get((t["measure"], t["a"], t["b"]), stars.get((t["measure"], t["b"], t["a"]), TODO))
-            lines.append(f"| {t['measure']} | {t['a']} | {t['b']} | {format_p(t['p'])} | {t['stars'] or 'ns'} | {pub} |")
+            m, a, b = t["measure"], t["a"], t["b"]
+            ours = [conds[x]["exploration"][m]["median"] for x in (a, b)]
+            pa, pb = (fig5.get(m, {}).get(conds[x]["condition"]) for x in (a, b))
+            theirs = agree = "-"
+            if pa and pb:
+                theirs = f"{_fmt(pa['median'])} {order(pa['median'], pb['median'])} {_fmt(pb['median'])}"
+                theirs += " ‡" if (m, conds[a]["condition"], conds[b]["condition"]) in stated else ""
+                agree = "yes" if order(*ours) == order(pa["median"], pb["median"]) else "**no**"
+            lines.append(f"| {m} | {a} | {b} | {_fmt(ours[0])} {order(*ours)} {_fmt(ours[1])} | "
+                         f"{format_p(t['p'])} | {t['stars'] or 'ns'} | {theirs} | {agree} |")
     return lines + [""]
 
 
@@ -169,7 +205,8 @@ def render_markdown(report: dict) -> str:
     conds = report["conditions"]
     lines = [
         "# HACOB reproduction report", "",
-        f"Run directory: `{report['run_dir']}`; world `{report['world']}`; "
+        f"Run directory: `{report['run_dir']}`; world `{report['world']}` (DMP set "
+        f"`{report.get('dmp') or 'not recorded'}`); "
         f"{report['iterations']} iterations after a {report['bootstrap']}-iteration bootstrap per trial; "
         f"{sum(c['trials'] for c in conds.values())} trials.", "",
     ]

@@ -57,7 +57,7 @@ def synthetic_log(codes, *, env: str = "planar_tools_kinematic", condition: str 
         m=rng.uniform(-1, 1, (n, spec.motor_dim)), s=s,
         babbling_module=np.where(np.arange(n) < bootstrap, -1, 1), interests=interests,
         tool_iteration=np.asarray(it), tool_goal=np.asarray(goal), tool_choice=np.asarray(choice),
-        meta={"version": 1, "env": env, "condition": condition, "seed": seed,
+        meta={"version": 1, "env": env, "dmp": spec.dmp, "condition": condition, "seed": seed,
               "iterations": n - bootstrap, "bootstrap": bootstrap, "config": _config(condition, bootstrap),
               "modules": [1] if flat else [m.number for m in spec.hierarchy][:k]},
     )

@@ -61,6 +61,11 @@ class TrialSummary:
     def config(self) -> dict:
         return self.summary.meta["trial"].get("config", {})
 
+    @property
+    def dmp(self) -> str | None:
+        """The DMP parameter set of the trial's world (None: recorded before the sets existed)."""
+        return self.summary.meta["trial"].get("dmp")
+
 
 def from_summary(summary: sfile.Summary, path: Path, source: Path) -> TrialSummary:
     """The measures of one trial, from its summary alone (the waves verdict and abrupt
