@@ -1,5 +1,5 @@
 """Discrete DMPs as the 2016 code rolled them out, in three named parameter sets
-(docs/model.md, "Motor commands").
+(docs/model.md#motor-commands).
 
 Four DMPs (3 joints + gripper; five in 3D), 2 basis functions each, start y0 = 0 at rest,
 alpha_y = 25, beta_y = alpha_y / 4, canonical alpha_x = 1, and dt = 2/50 for a run time of

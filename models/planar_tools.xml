@@ -1,5 +1,5 @@
 <!--
-  The planar tool-use world of Forestier & Oudeyer (CogSci 2016), DESIGN.md sections 3-4.
+  The planar tool-use world of Forestier & Oudeyer (CogSci 2016), docs/model.md#the-world and docs/model.md#the-mujoco-world.
 
   Everything moves in the z = 0 plane: the sites that the rules read (gripper, handles,
   magnets) and the ball centre are at z = 0, the geoms are only drawn at small z offsets so
@@ -16,7 +16,7 @@
   Welds (inactive here, switched on and placed by hacob_mj.envs.mujoco_rules):
   grasp1/grasp2 hold a stick at the gripper, magnet1/magnet2 hold the ball on a magnet.
 
-  Physics settings (ours to choose, DESIGN.md section 4), chosen for tracking and speed:
+  Physics settings (ours to choose, docs/model.md#the-mujoco-world), chosen for tracking and speed:
   h = 0.04 / 3 s, 3 substeps per control step (custom numeric hacob_substeps), so a
   control step lasts 0.04 s, the DMP dt (2 substeps lose the stick angle on fast turns:
   the weld's rotation error is linearised; 4 cost 25 % more for no visible gain).
@@ -112,7 +112,7 @@
     <camera name="top" pos="0 0.45 4.4" fovy="50"/>
     <geom name="floor" type="plane" pos="0 0.45 -0.08" size="2.4 2.4 0.1" material="floor" group="0"/>
 
-    <!-- the ten boxes of DESIGN.md section 3 (static, numbered by their order here) -->
+    <!-- the ten boxes of docs/model.md#the-world (static, numbered by their order here) -->
     <geom name="box1" class="box" pos="-1.4 0.0 -0.05"/>
     <geom name="box2" class="box" pos="-1.1 1.1 -0.05"/>
     <geom name="box3" class="box" pos="0.0 1.4 -0.05"/>

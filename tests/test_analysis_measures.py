@@ -1,4 +1,4 @@
-"""The measures of DESIGN.md section 6 on hand-built outcomes with known answers."""
+"""The measures of docs/model.md#measures on hand-built outcomes with known answers."""
 from dataclasses import replace
 
 import numpy as np
@@ -122,7 +122,7 @@ def test_stars_and_mann_whitney():
 
 def test_abrupt_change_of_exactly_ten_points_counts():
     # whole-percentage bins whose 10-bin mean rises by exactly 10: the convolution can give
-    # 9.999..., which must still count (DESIGN: "steps of 10 points or more")
+    # 9.999..., which must still count (docs/model.md#abrupt-changes: steps of 10 points or more)
     from hacob_mj.analysis.abrupt import abrupt_changes
     rng = np.random.default_rng(0)
     missed = 0

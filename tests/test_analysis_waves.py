@@ -151,7 +151,7 @@ def test_agreement_with_the_authors(ref):
 
 def test_held_out_counts_leave_one_condition_out(held_out):
     """Window, step and half level chosen on five conditions' trials: the sixth's count
-    stays within 3 of the authors' (issue 12; docs/waves-calibration.md)."""
+    stays within 3 of the authors' (docs/waves-calibration.md)."""
     folds = held_out["leave one condition out"]
     assert len(folds) == 6
     for f in folds:

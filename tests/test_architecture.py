@@ -1,4 +1,4 @@
-"""Who babbles, who learns, who explores, which tool: DESIGN.md section 5 on the 2D
+"""Who babbles, who learns, who explores, which tool: docs/model.md#the-learner on the 2D
 hierarchy, and the same learner on a made-up world of other dimensions."""
 import dataclasses
 

@@ -1,4 +1,4 @@
-"""The 2016 semantics the published runs had (DESIGN.md section 5), each against a
+"""The 2016 semantics the published runs had (docs/model.md#the-learner), each against a
 hand-made case or a literal re-statement of what the authors' code did."""
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""The six conditions, the 2016 code's unused options, DESIGN's constants as defaults,
+"""The six conditions, the 2016 code's unused options, the specification's constants as defaults,
 what a trial records, and override validation."""
 import dataclasses
 
@@ -50,7 +50,7 @@ def test_design_constants_are_the_defaults():
 
 
 def test_the_2016_semantics_are_the_defaults():
-    # DESIGN.md section 5: ties as the 2016 code broke them, the tiled tool query, the motor
+    # docs/model.md#the-learner: ties as the 2016 code broke them, the tiled tool query, the motor
     # vector stored as sent; F-RGB's goal space as run (the world spec's flat_spaces)
     for c in CONDITIONS.values():
         assert (c.nn_tie_rule, c.babbling_tie_rule, c.tool_tie_rule, c.tool_query,

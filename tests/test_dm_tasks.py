@@ -128,7 +128,7 @@ def test_bad_action_raises(world_env):
 def test_step_wise_commands_reproduce_the_episode_world(world, motor_sets):
     """Feeding the DMP commands of m one step at a time gives execute(m)'s outcome, to the
     bit (same model, rules and step loop); the joints follow the commands, and the hand's
-    orientation is the last segment's (DESIGN.md section 3 in 2D)."""
+    orientation is the last segment's (docs/model.md#the-world in 2D)."""
     episode_world, env = envs.load(world), envs.dm_env(world)
     sets = motor_sets(world)
     for name, m in sets.items():

@@ -1,8 +1,8 @@
-"""Sanity of the learning dynamics on the kinematic world (DESIGN.md section 6 behaviours).
+"""Sanity of the learning dynamics on the kinematic world (docs/model.md#measures behaviours).
 
 Random motor babbling grasps a stick in about 1 % of episodes; the hierarchical learner,
 which can aim at stick positions, must do so far more often after a few thousand
-iterations. A failure here means a semantic difference with DESIGN.md section 5, not a
+iterations. A failure here means a semantic difference with docs/model.md#the-learner, not a
 constant to tune.
 """
 import numpy as np
@@ -39,7 +39,7 @@ def ball_fraction(s, world):
 
 @pytest.mark.slow
 def test_tie_rule_decides_whether_the_ball_is_ever_moved():
-    """docs/model.md, "Nearest-neighbour ties": ties broken uniformly at random instead of
+    """docs/model.md#nearest-neighbour-ties: ties broken uniformly at random instead of
     to the first stored point change the dynamics. Measured on the default kinematic world,
     H-P-AMB, 4000 iterations, seeds 0-7: random ties moved the ball in 6 seeds of 8 (2.2-21.4 %
     of the last 1000 iterations), first ties in 4 of 8 (14-540 episodes of 4100). Here:

@@ -1,4 +1,4 @@
-"""Fidelity of the MuJoCo world to the exact kinematic model (DESIGN.md section 4).
+"""Fidelity of the MuJoCo world to the exact kinematic model (docs/model.md#the-mujoco-world).
 
 Random motor parameters almost never grasp a stick (0.76 %) or move the ball (0.04 %), so
 the episodes that exercise the welds are found by searching with the kinematic model:

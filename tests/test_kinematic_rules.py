@@ -1,4 +1,4 @@
-"""Every rule of DESIGN.md section 3 on the kinematic model, with hand-built trajectories."""
+"""Every rule of docs/model.md#the-world on the kinematic model, with hand-built trajectories."""
 import numpy as np
 import pytest
 from scipy.optimize import least_squares

@@ -2,7 +2,7 @@
 
 Three checks on the real episode path (``execute``): with the servos' gains zeroed the
 hand never leaves its rest pose; the welds are switched on in ``data.eq_active`` at the
-steps where DESIGN.md's rules fire (as the kinematic model finds them); and nothing but
+steps where the rules of docs/model.md#the-world fire (as the kinematic model finds them); and nothing but
 ``mj_step`` ever changes the arm's joint positions. The world runs stretches of control
 steps in ``mujoco.rollout`` calls; here a stand-in runs the same steps as one recorded
 ``mj_step`` call each (tests/test_fidelity.py checks that the native calls give the same

@@ -1,4 +1,4 @@
-"""Off-screen rendering (issue 6): the pixels show what the simulation did.
+"""Off-screen rendering: the pixels show what the simulation did.
 
 Everything renders through MuJoCo's EGL back end on the CPU (Mesa's llvmpipe): the ball's
 yellow pixels are where the ball is (its simulated position projected with the camera),

@@ -1,4 +1,4 @@
-"""The HACOB learner (DESIGN.md section 5): conditions, models, architectures."""
+"""The HACOB learner (docs/model.md#the-learner): conditions, models, architectures."""
 from .architecture import Learner, Plan
 from .conditions import CONDITIONS, Condition, make_condition, with_overrides
 

@@ -1,4 +1,4 @@
-"""The learner: flat or hierarchical goal babbling over a world's modules (DESIGN.md 5).
+"""The learner: flat or hierarchical goal babbling over a world's modules (docs/model.md#the-learner).
 
 The hierarchy comes from ``world.spec.hierarchy``: module i's input space is produced by
 its children (the modules whose output it is), down to the motor module. A module with
@@ -118,7 +118,7 @@ class Learner:
         return len(self.modules)
 
     def position(self, number: int) -> int:
-        """Position in ``modules`` of the module numbered ``number`` (DESIGN.md numbering)."""
+        """Position in ``modules`` of the module numbered ``number`` (the numbering of docs/model.md#hierarchy)."""
         for i, mod in enumerate(self.modules):
             if mod.number == number:
                 return i

@@ -1,8 +1,8 @@
 """The six learning conditions of the paper, and the 2016 code's unused options, as named,
 overridable configurations.
 
-Every choice and every constant of DESIGN.md section 5 is a field of ``Condition`` with
-DESIGN's value as its default, so that a suite can vary one of them (the reproduction
+Every choice and every constant of docs/model.md#the-learner is a field of ``Condition`` with
+the specification's value as its default (docs/model.md#the-learner), so that a suite can vary one of them (the reproduction
 study measures how sensitive the results are to each) without touching the learner. The
 three curiosity rules (model babbling, tool choice, interest measure) are names of
 registered strategies (``hacob_mj.agent.strategies``), so a rule added from outside the
@@ -65,7 +65,7 @@ class Condition:
     # ``flat_spaces`` (2D: hand and stick 1, the first 15 values, as the authors ran F-RGB);
     # "all": the whole sensory vector (the paper's text)
     flat_outputs: str = "spec"
-    # exact ties of a nearest-neighbour inverse (DESIGN.md 5): "buffered" = as explauto's
+    # exact ties of a nearest-neighbour inverse (docs/model.md#nearest-neighbour-ties): "buffered" = as explauto's
     # BufferedDataset answered (a KD-tree over all but the newest ``nn_buffer`` points,
     # rebuilt when the buffer is merged, the buffer searched apart, the bulk winning equal
     # distances); "random" = uniform with the trial's generator; "first" = earliest stored
@@ -80,13 +80,13 @@ class Condition:
     tool_tie_rule: str = "first"
     # the point the competence tool choice looks up: "tiled" = the goal written cyclically
     # over the whole sensory vector and read back at the chooser's input indices (what the
-    # 2016 supervisor computed: (goal_y, goal_x) in 2D, DESIGN.md 5); "direct" = the goal
+    # 2016 supervisor computed: (goal_y, goal_x) in 2D, docs/model.md#the-point-the-competence-tool-choice-compares); "direct" = the goal
     tool_query: str = "tiled"
     # what the motor module stores: "sent" = the vector sent, noise included and not
     # clipped (the world clips what it executes; the 2016 learner); "clipped" = clipped to
     # the motor bounds before it is sent
     motor_storage: str = "sent"
-    # how a module's interest is measured, a registered strategy: "local" = DESIGN's (goal
+    # how a module's interest is measured, a registered strategy: "local" = the specification's (goal
     # interest |c - mean c of the k nearest goals|, followed at rate 1 / interest_rate);
     # "global" = |change of mean competence| between the halves of the last
     # competence_window goals (the 2016 code's unused mode)

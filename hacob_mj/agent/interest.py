@@ -1,7 +1,7 @@
-"""The interest models of one module (DESIGN.md section 5): goals, competence, progress.
+"""The interest models of one module (docs/model.md#the-learner): goals, competence, progress.
 
 Goals are drawn uniformly in the module's output bounds and scored by a competence.
-``InterestModel`` is DESIGN's measure, the one the paper ran: the interest of a goal is how
+``InterestModel`` is the specification's measure (docs/model.md#interest-model), the one the paper ran: the interest of a goal is how
 much its competence differs from what was expected there (the mean competence of the k
 nearest earlier goals), and the module's interest follows it with rate 1 / interest_rate.
 ``GlobalProgress`` is the other progress mode of the 2016 code's interest model (explauto's
@@ -59,7 +59,7 @@ class GoalSpace:
 
 
 class InterestModel(GoalSpace):
-    """Local progress (DESIGN.md 5): the interest of a goal is |c - mean c of the k stored
+    """Local progress (docs/model.md#interest-model): the interest of a goal is |c - mean c of the k stored
     goals nearest to it|; the module interest moves towards it at rate 1 / rate.
 
     ``defer()``: when no rule reads the interest until the end (``Learner.defers_interest``),

@@ -1,5 +1,5 @@
 """The sensorimotor model of one module: stored (input, output) pairs and the
-nearest-neighbour inverse of DESIGN.md section 5.
+nearest-neighbour inverse of docs/model.md#the-learner.
 
 Outputs are kept once per distinct value with the list of rows that produced it: most
 episodes leave the sticks and the ball at rest, so thousands of stored outputs are

@@ -1,4 +1,4 @@
-"""Abrupt changes of behaviour curves, exactly as DESIGN.md section 6 (Table 1)."""
+"""Abrupt changes of behaviour curves, exactly as docs/model.md#measures (Table 1)."""
 from __future__ import annotations
 
 import numpy as np

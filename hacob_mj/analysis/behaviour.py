@@ -1,4 +1,4 @@
-"""Behaviour categories of episodes and their curves (DESIGN.md section 6).
+"""Behaviour categories of episodes and their curves (docs/model.md#measures).
 
 An episode is 'object' when the ball moved, else 'stick' when a magnet moved, else
 'hand'. The indices and rest values come from the world's ``BehaviourRule``, so a world

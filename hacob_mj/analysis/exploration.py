@@ -1,4 +1,4 @@
-"""Exploration measures (DESIGN.md section 6): cells of a grid reached by final positions,
+"""Exploration measures (docs/model.md#measures): cells of a grid reached by final positions,
 and the number of distinct boxes reached; totals and as a function of iterations.
 
 The positions' indices in the outcome, the grid's bounds and size come from the world's

@@ -32,7 +32,7 @@ from .trials import by_configuration, find_inputs, load_summaries
 BEHAVIOUR_WINDOWS = ((1000, 3000), (3000, 5000), (5000, 10000), (30000, 50000), (80000, 100000))
 INTEREST_WINDOWS = ((5000, 10000), (15000, 20000), (40000, 50000), (80000, 100000))
 INTEREST_EVERY = 100       # the authors' interest curves have a point every 100 iterations
-# issue 10's targets: 'stick' within 3 points; 'object' within 2 points, or within a factor
+# the fidelity targets (docs/authors-data.md): 'stick' within 3 points; 'object' within 2 points, or within a factor
 # 1.5 where the authors' exceed 4 %; each module's mean interest within 25 %
 STICK_POINTS, OBJECT_POINTS, OBJECT_FACTOR, OBJECT_FACTOR_ABOVE = 3.0, 2.0, 1.5, 4.0
 INTEREST_RELATIVE = 0.25

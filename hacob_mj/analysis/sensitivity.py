@@ -1,4 +1,4 @@
-"""How the paper's findings move with choices the paper did not fix (issue 12, part 5):
+"""How the paper's findings move with choices the paper did not fix:
 the nearest-neighbour tie rule, the clipping of the DMP commands, the flat goal space, the
 exploration noise. The suites ``tasks/sensitivity.toml`` and
 ``tasks/sensitivity_unclipped.toml`` run them; this reads their trials (trial files or

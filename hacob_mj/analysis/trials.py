@@ -79,7 +79,7 @@ def from_summary(summary: sfile.Summary, path: Path, source: Path) -> TrialSumma
     centres = (np.arange(bins) + 0.5) * bin_size
     at = summary["checkpoints"]
     curves = {m: summary["exploration"][:, j].astype(np.int64) for j, m in enumerate(spec["measures"])}
-    if BOX in curves:   # the authors counted "no box" among the boxes reached (issue 12)
+    if BOX in curves:   # the authors counted "no box" among the boxes reached (docs/model.md#exploration)
         first = meta.get("no_box_first")
         curves[BOX_AUTHORS] = curves[BOX] + (at > first if first is not None else np.zeros(at.shape, bool))
     late = meta["late"]

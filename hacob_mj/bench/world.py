@@ -155,7 +155,7 @@ def run(args) -> dict:
     results["episodes_physics"] = row = episodes_physics(world, M, repeats)
     print(f"{'the random episodes physics alone, 1 mujoco.rollout call':58s} {row['episodes_per_s']:9.0f} "
           f"episodes/s  ({row['cpu_episodes_per_s']:.0f} per CPU second, best of {repeats} x {n})", flush=True)
-    # issue 11's first figure: the learner's path (one execute per call) as a share of the
+    # the speed table's first figure (docs/speed.md): the learner's path (one execute per call) as a share of the
     # fastest way this same run found to do the same physics steps
     floor_rate = max(floor["floor_one_call"]["episodes_per_s"], floor["floor_50_calls"]["episodes_per_s"])
     share = results["mujoco_execute_random"]["episodes_per_s"] / floor_rate

@@ -6,7 +6,7 @@ the table on either side of the arm, a ball out of the hand's reach but within r
 either stick, ten boxes on the table. As in 2D, where the ball lies on the arm's rest
 axis 1.2 from its base, the ball hangs on the rest axis 1.2 above the shoulder (like an
 infant's crib mobile); it can be brought down into the boxes. The rules are those of
-DESIGN.md section 3 with 3-D distances: a stick is grasped when the gripper closes within
+docs/model.md#the-world with 3-D distances: a stick is grasped when the gripper closes within
 ``GRASP_RADIUS`` of its handle and follows the hand, aligned with the last segment; the
 ball sticks to the first magnet that comes within ``MAGNET_RADIUS``. Lengths are in world units, z is up, the table top is z = 0.
 

@@ -1,7 +1,7 @@
 """The exact kinematic model of the planar world: the paper's own rules, vectorised.
 
 It is the fidelity oracle of the MuJoCo world and a fast back end. Every rule of
-DESIGN.md section 3 is applied per step, over a batch of independent episodes at once.
+docs/model.md#the-world is applied per step, over a batch of independent episodes at once.
 """
 from __future__ import annotations
 
@@ -19,7 +19,7 @@ def wrap(angle: np.ndarray) -> np.ndarray:
     return (angle + 1.0) % 2.0 - 1.0
 
 
-# the arm's segment lengths and the rest of the sticks and the ball (DESIGN.md section 3), built once
+# the arm's segment lengths and the rest of the sticks and the ball (docs/model.md#the-world), built once
 _LENGTHS = tuple(float(s) for s in P.SEGMENTS)
 REST_HANDLE = np.array([[s[1], s[2]] for s in P.STICKS])
 REST_MAGNET = np.array([P.rest_magnet(i) for i in range(len(P.STICKS))])

@@ -11,7 +11,7 @@ AXES = "xyz"
 
 @dataclass(frozen=True)
 class OutcomeLayout:
-    """The order of the outcome vector, written once per world (DESIGN.md section 3).
+    """The order of the outcome vector, written once per world (docs/model.md#the-world).
 
     The outcome holds every sampled channel's values at ``sample_steps``, channel by
     channel, then the values taken once at the end of the episode (``final``). The

@@ -3,7 +3,7 @@
 The episode loop is ``MujocoToolWorld``'s (12 motor parameters, 4 DMPs: 3 joints +
 gripper; the fast path the learner calls once per iteration: raw ``mujoco`` bindings,
 index arrays computed once, no per-step allocation), and so is the reading of the 25
-outcome values in ``planar_spec.LAYOUT`` (DESIGN.md section 3). This class names the MJCF
+outcome values in ``planar_spec.LAYOUT`` (docs/model.md#the-world). This class names the MJCF
 and its actuators, computes the box and distance, and gives the records in the plane.
 
 For rendering and inspection, ``world.model`` / ``world.data`` are the raw MuJoCo objects

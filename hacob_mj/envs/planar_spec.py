@@ -1,4 +1,4 @@
-"""The planar tool-use world of the paper as constants and a WorldSpec (DESIGN.md section 3).
+"""The planar tool-use world of the paper as constants and a WorldSpec (docs/model.md#the-world).
 
 Both planar worlds (MuJoCo and kinematic) share these numbers: the kinematic model uses
 them as its rules, the MuJoCo task uses them only for the rule thresholds and the outcome
@@ -106,7 +106,7 @@ def planar_spec(name: str, dmp: str = DEFAULT_DMP) -> WorldSpec:
     }
     behaviour = BehaviourRule(
         object=((L.index("ball_x"), BALL_REST[0]),),
-        # DESIGN.md section 6 uses the rounded rest values -1.17 and 0.96
+        # docs/model.md#measures uses the rounded rest values -1.17 and 0.96
         stick=((L.index("stick1_x", -1), -1.17), (L.index("stick2_x", -1), 0.96)),
     )
     return WorldSpec(

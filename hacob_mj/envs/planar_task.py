@@ -29,7 +29,7 @@ from .tool_task import ToolTask, tool_environment
 
 class PlanarToolsTask(ToolTask):
     """The planar task: the hand's orientation is ``hand_angle``, the last segment's
-    absolute angle in units of pi, wrapped to [-1, 1) (DESIGN.md section 3)."""
+    absolute angle in units of pi, wrapped to [-1, 1) (docs/model.md#the-world)."""
 
     dims = 2
     origin = (0.0, 0.0)

@@ -38,7 +38,7 @@ class Module:
     """One sensorimotor model of the hierarchy: it maps ``input`` to ``output``.
 
     ``input`` is ``"motor"`` for the bottom module, else the name of a sensory space that
-    is the output of the module(s) below. ``number`` follows DESIGN.md (1-6 in 2D).
+    is the output of the module(s) below. ``number`` follows docs/model.md#hierarchy (1-6 in 2D).
     """
 
     number: int
@@ -49,7 +49,7 @@ class Module:
 
 @dataclass(frozen=True)
 class BehaviourRule:
-    """DESIGN.md section 6: 'object' if the ball moved, else 'stick' if a magnet moved.
+    """docs/model.md#measures: 'object' if the ball moved, else 'stick' if a magnet moved.
 
     Each entry is (outcome index, rest value); a value counts as moved when it differs
     from its rest value by more than ``tolerance``.
@@ -80,7 +80,7 @@ class WorldSpec:
     exploration_cells: int = 100
     box_index: int | None = None          # index in s of the number of the box reached
     # the spaces a flat learner sees and aims at, in order (empty: the whole sensory
-    # vector). The authors' F-RGB saw hand and stick 1 only (DESIGN.md section 5).
+    # vector). The authors' F-RGB saw hand and stick 1 only (docs/model.md#the-learner).
     flat_spaces: tuple[str, ...] = ()
     extra: dict = field(default_factory=dict)
     layout: OutcomeLayout | None = None   # the outcome's order (the MuJoCo worlds need it)
@@ -122,7 +122,7 @@ class WorldSpec:
         return sp.low, sp.high
 
 
-# The paper's six modules (DESIGN.md section 5), over spaces named hand, stick1, stick2,
+# The paper's six modules (docs/model.md#the-learner), over spaces named hand, stick1, stick2,
 # object and boxes; any world that names its spaces so (2D and 3D do) reuses them.
 TOOL_HIERARCHY = (
     Module(1, "arm", "motor", "hand"),
@@ -133,5 +133,5 @@ TOOL_HIERARCHY = (
     Module(6, "stick2-object", "stick2", "object"),
 )
 TOOL_CHOICE = {4: (3, 6)}   # module 4 reaches its S_object goal with stick 1 (3) or stick 2 (6)
-# the paper's exploration measures (DESIGN.md section 6) and the point each follows
+# the paper's exploration measures (docs/model.md#measures) and the point each follows
 TOOL_EXPLORATION = {"hand": "hand", "stick_1": "stick1", "stick_2": "stick2", "object": "ball"}

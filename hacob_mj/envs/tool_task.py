@@ -45,7 +45,7 @@ class ToolTask(control.Task):
     """Reset to rest, apply one step's commands, run the rules around each physics step.
 
     ``dims`` is 2 (planar) or 3; the outcome is laid out by the spec's ``OutcomeLayout``
-    (DESIGN.md section 3): each per-step channel (hand position, gripper state, each
+    (docs/model.md#the-world): each per-step channel (hand position, gripper state, each
     magnet's position) at the sample steps, then the ball's final position, the box and
     the distance (``box_outcome`` of the ball)."""
 

@@ -4,7 +4,7 @@ Arrays (n = bootstrap + iterations, one row per episode):
 
 - ``m`` (n, motor_dim) float32, ``s`` (n, sensory_dim) float32: what was executed and seen;
 - ``babbling_module`` (n,) int16: the module that chose the goal (-1 for the bootstrap;
-  1-6 as in DESIGN.md; 1 for the flat conditions' single module);
+  1-6 as in docs/model.md#hierarchy; 1 for the flat conditions' single module);
 - ``interests`` (n, n_modules) float32: every module's interest after the iteration;
 - ``tool_iteration`` (k,) int32, ``tool_goal`` (k, d) float32, ``tool_choice`` (k,) int16:
   each tool choice (2D: by module 4, between modules 3 and 6): the iteration, the goal in

@@ -1,5 +1,5 @@
 """The suite loader: declarative TOML files that say which world, which conditions, which
-seeds and how many iterations (DESIGN.md section 2, ``tasks/``).
+seeds and how many iterations (README.md, Layout, ``tasks/``).
 
 A suite is named by the stem of a file in ``tasks/`` (``quick`` -> ``tasks/quick.toml``) or
 given as a path to any TOML file. The schema (every other key is an error)::

@@ -7,7 +7,7 @@ so); the step runs ``world.execute(m)``, the episode of the HACOB learner, and t
 policy maps a desired goal to motor parameters.
 
 Observation (a dict, as Gymnasium-Robotics' ``GoalEnv``):
-- ``observation``: the world's outcome vector (DESIGN.md section 3 layout); at reset the
+- ``observation``: the world's outcome vector (docs/model.md#the-world layout); at reset the
   outcome of the motionless episode (m = 0: everything at rest, the gripper open);
 - ``achieved_goal``: its goal-space slice; ``desired_goal``: the goal of this episode.
 ``info["outcome"]`` is the outcome vector too, for relabelling in other spaces.

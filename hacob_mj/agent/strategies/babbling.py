@@ -1,4 +1,4 @@
-"""Model babbling: which module picks the goal (DESIGN.md 5), as registered rules.
+"""Model babbling: which module picks the goal (docs/model.md#model-babbling), as registered rules.
 
 The paper's three (random, proportional, greedy) and the 2016 supervisor's unused
 'softmax' mode (``choose_babbling_module``: explauto's ``softmax_choice`` on the module

@@ -1,6 +1,6 @@
 """Interest measures: how a module's goals are scored into its interest, as registered rules.
 
-'local' is DESIGN.md 5's (the paper's); 'global' is the 2016 code's unused sliding-window
+'local' is the specification's (docs/model.md#interest-model, the paper's); 'global' is the 2016 code's unused sliding-window
 mode (explauto ``MiscRandomInterest``, ``progress_mode='global'``), over the last
 competence_window competences (explauto had one window, win_size, for both modes).
 """

@@ -1,4 +1,4 @@
-"""Tool choice: which child of a module reaches its goal (DESIGN.md 5), as registered rules.
+"""Tool choice: which child of a module reaches its goal (docs/model.md#tool-choice), as registered rules.
 
 The paper's two ('competence', the more competent tool; 'curiosity', CTC) and the 2016
 supervisor's unused 'interest_greedy' mode (``choose_space_child``: uniform with
