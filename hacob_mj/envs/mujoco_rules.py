@@ -48,13 +48,14 @@ import numpy as np
 @dataclass(frozen=True)
 class StickNames:
     """MJCF names of one stick: its body, handle and magnet sites, and its two welds
-    (gripper -> stick, stick -> ball)."""
+    (gripper -> stick, stick -> ball). ``magnet_weld`` None: no magnet (a world whose
+    sticks move the ball by contact; then no stick has one)."""
 
     body: str
     handle_site: str
     magnet_site: str
     grasp_weld: str
-    magnet_weld: str
+    magnet_weld: str | None
 
 
 @dataclass(frozen=True)
@@ -147,11 +148,16 @@ class ToolRules:
         self.handle_site = [_id(model, mujoco.mjtObj.mjOBJ_SITE, s.handle_site, "site") for s in config.sticks]
         self.magnet_site = [_id(model, mujoco.mjtObj.mjOBJ_SITE, s.magnet_site, "site") for s in config.sticks]
         self.grasp_weld = [_id(model, mujoco.mjtObj.mjOBJ_EQUALITY, s.grasp_weld, "equality") for s in config.sticks]
-        self.magnet_weld = [_id(model, mujoco.mjtObj.mjOBJ_EQUALITY, s.magnet_weld, "equality") for s in config.sticks]
+        magnets = [s.magnet_weld is not None for s in config.sticks]
+        if any(magnets) and not all(magnets):
+            raise ValueError("either every stick has a magnet weld or none has")
+        self.magnet_weld = [_id(model, mujoco.mjtObj.mjOBJ_EQUALITY, s.magnet_weld, "equality")
+                            for s in config.sticks if s.magnet_weld is not None]
         self.stick_dofs = [body_dofs(model, b) for b in self.stick_body]
         for i in range(n):
             self._check_weld(self.grasp_weld[i], self.gripper_body, self.stick_body[i])
-            self._check_weld(self.magnet_weld[i], self.stick_body[i], self.ball_body)
+            if self.magnet_weld:
+                self._check_weld(self.magnet_weld[i], self.stick_body[i], self.ball_body)
         self.welds = np.array(self.grasp_weld + self.magnet_weld)
         # activation rewrites the welds' eq_data (the relative pose to hold); reset puts
         # back what the MJCF declared
@@ -164,7 +170,8 @@ class ToolRules:
         # welds the MJCF declares on: a reset must switch them off every time
         self._welds_start_on = bool(model.eq_active0[self.welds].any())
         self._grasp_r = config.grasp_radius
-        self._magnet_r = config.magnet_radius
+        # no magnet welds: no magnet ever catches the ball
+        self._magnet_r = config.magnet_radius if self.magnet_weld else -math.inf
         self._n = n
         # row views into the data's arrays (MjData never reallocates them): the per-step
         # checks then read positions without creating arrays

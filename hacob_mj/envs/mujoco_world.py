@@ -236,7 +236,7 @@ class MujocoToolWorld(World):
             mujoco.mj_resetData(model, data)
         rules.reset()
         controls = self._inputs[0]                                   # one row per physics step
-        self._commands_by_step[:] = ctrl_traj[:, None, :]
+        self._fill_controls(ctrl_traj)
         k = 0
         t = 0
         while t < N_STEPS:
@@ -244,7 +244,7 @@ class MujocoToolWorld(World):
                 u = t
                 data.ctrl[:] = ctrl_traj[t]
                 before()
-                mujoco.mj_step(model, data, self.substeps)
+                self._control_step(t)
                 if not (rules.closing or rules.n_held or needs[t]):
                     t += 1
                     continue                  # just released, nothing to look at
@@ -262,6 +262,7 @@ class MujocoToolWorld(World):
                 self._sample(k, out)
                 k += 1
             t = u + 1
+        self._settle()
         self._final(out)
         check_warnings(data, episode)
 
@@ -275,7 +276,7 @@ class MujocoToolWorld(World):
         nsub = self.substeps
         if u == t:
             self.data.ctrl[:] = controls[t * nsub, :self.model.nu]
-            mujoco.mj_step(self.model, self.data, nsub)
+            self._control_step(t)
             return
         model, data = self.model, self.data
         if fresh:                            # the episode's start: the state at rest
@@ -288,6 +289,25 @@ class MujocoToolWorld(World):
         rows[:, model.nu:] = data.eq_active
         self._rollout.rollout_.rollout(self._models, self._datas, len(rows), _INPUTS, self._state0, None,
                                        rows[None], None, None, None)
+
+    # ------------------------------------------------------------------ hooks
+    # A world whose physics needs more than one command per control step (the contact
+    # world ramps its joint targets across the substeps) or steps on after the last
+    # control step (until its ball is at rest) overrides these; the defaults are the
+    # magnet worlds' loop, unchanged.
+    def _fill_controls(self, ctrl_traj: np.ndarray) -> None:
+        """Write each physics step's actuator commands into ``self._commands_by_step``
+        (50, substeps, nu) from the control steps' ``ctrl_traj`` (50, nu): the step's
+        command at every substep."""
+        self._commands_by_step[:] = ctrl_traj[:, None, :]
+
+    def _control_step(self, t: int) -> None:
+        """The physics of control step ``t`` from the current state, its command in
+        ``data.ctrl`` (the substeps' rows are in ``self._commands_by_step[t]``)."""
+        mujoco.mj_step(self.model, self.data, self.substeps)
+
+    def _settle(self) -> None:
+        """After the last control step, before the final values are read: nothing."""
 
     def _claim(self) -> None:
         """The world's simulation, for one caller at a time (RuntimeError otherwise); the
