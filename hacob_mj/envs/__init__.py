@@ -135,6 +135,8 @@ for _set in DMP_SETS:
          "the same world as the paper's exact kinematic rules (fast, the fidelity oracle)"),
         ("planar_tools_kinematic_unclipped", "kinematic", "KinematicPlanarWorld", {"clip_commands": False},
          "planar_tools_kinematic without clipping the DMP commands to [-1, 1] (docs/authors-data.md)"),
+        ("planar_tools_contact", "planar_contact", "MujocoContactWorld", {},
+         "planar_tools with tool use through contact: the sticks push a damped ball, no magnets (docs/contact.md)"),
     ):
         _full = dmp_world_name(_name, _set)
         register(_full, *_planar(_full, _module, _cls, dmp=_set, **_fixed), _what)

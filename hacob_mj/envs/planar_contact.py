@@ -1,0 +1,250 @@
+"""The planar world with tool use through contact: ``envs.load("planar_tools_contact")``.
+
+The arm, gripper, DMP commands, sticks and grasp are ``planar_tools``' (this class is a
+``MujocoPlanarWorld`` on another MJCF, ``models/planar_tools_contact.xml``); the ball is
+a damped body on the table that only a stick's geoms touch, with no magnet weld and no
+magnet rule. Two things change in the episode loop, through ``MujocoToolWorld``'s hooks:
+
+- the joint targets ramp linearly across the substeps of a control step (the gripper
+  command does not), so that a held stick sweeps the way between two control steps
+  instead of jumping it in the first substep, where no timestep could catch a contact
+  (a deadbeat servo reaches any target in one substep); each control step still ends on
+  its command, where the outcome is sampled;
+- after the 50 control steps the world steps on, the commands held at their last value,
+  until every stick and the ball are at rest (each dof's speed under ``REST_SPEED``) or
+  ``SETTLE_LIMIT`` control steps have passed; then the ball's final position is read.
+
+The load checks (``check_contact_model``, beside ``deadbeat.check_model``) refuse a model
+that would tunnel, that lets anything but a stick touch the ball, that puts the ball
+within the arm's reach, or whose damping cannot bring the ball to rest within the limit.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from ..dmp import DEFAULT_DMP, N_STEPS
+from ..paths import model_path
+from .mujoco_rules import PLANAR_RULES, RuleConfig
+from .planar_mujoco import MujocoPlanarWorld
+
+MODEL_FILE = "planar_tools_contact.xml"
+CONTACT_RULES = replace(PLANAR_RULES, sticks=tuple(replace(s, magnet_weld=None) for s in PLANAR_RULES.sticks))
+CONTROL_STEP = 0.04                   # s, the DMP dt
+# The fastest a point of a held stick moves (m/s): measured on the joint paths the ramp
+# produces, over 100 000 random motor vectors (forestier2017, the fastest DMP set; as if
+# stick 1, the longer, were held from step 2, the first a grasp allows): 102.0; on
+# grasping and ball-moving episodes 75.0 and 48.3 (pydmps2014: 37.9, explauto2016: 39.7).
+MAX_TIP_SPEED = 102.0
+# A stick may move at most this fraction of (ball radius + stick radius) per physics
+# step: its axis then never passes the ball's centre between two collision checks, and
+# the contact pushes the ball along the stick's motion, not through it.
+TUNNEL_FRACTION = 1.0
+REST_SPEED = 1e-3                     # m/s (rad/s for a stick's hinge): at rest below it
+SETTLE_LIMIT = 25                     # control steps (1 s) of stepping on at most
+# the fastest the ball can leave a stick, as a multiple of the stick's speed: 2 (an
+# elastic kick off an immovable stick) bounds it; the settling check uses it
+BALL_SPEED_FACTOR = 2.0
+
+
+def held_stick_speeds(M: np.ndarray, dmp: str = DEFAULT_DMP, first_step: int = 2, samples: int = 17) -> np.ndarray:
+    """Per episode of motor parameters M (n, 12), the fastest a point of stick 1 (the
+    longer) would move if it were held from control step ``first_step`` on (2: the first
+    step after the earliest grasp), along the ramped joint paths (``samples`` points per
+    control step). A point's speed along a rigid segment is convex, so the fastest is an
+    end: the hand (the handle) or the far end; stick 2 lies within stick 1's span, so this
+    bounds every point of either held stick. How MAX_TIP_SPEED was measured."""
+    from ..dmp import checked_commands, dmp_set
+    from . import planar_spec as P
+    lengths, stick = np.array(P.SEGMENTS), float(P.STICKS[0][0])
+    q = np.pi * checked_commands(np.asarray(M, dtype=float), dmp=dmp_set(dmp))[:, :, :3]
+    q = np.concatenate([np.zeros((q.shape[0], 1, 3)), q], axis=1)         # from the rest angles
+    rate = np.cumsum(np.diff(q, axis=1), axis=-1) / CONTROL_STEP           # absolute angular rates
+    fastest = np.zeros(rate.shape[:2])
+    for s in np.linspace(0.0, 1.0, samples):
+        angle = 0.5 * np.pi + np.cumsum(q[:, :-1] + s * (q[:, 1:] - q[:, :-1]), axis=-1)
+        arm = rate * lengths
+        hx, hy = -(arm * np.sin(angle)).sum(-1), (arm * np.cos(angle)).sum(-1)        # the hand
+        tx = hx - rate[..., 2] * stick * np.sin(angle[..., 2])                        # the far end
+        ty = hy + rate[..., 2] * stick * np.cos(angle[..., 2])
+        fastest = np.maximum(fastest, np.maximum(np.hypot(hx, hy), np.hypot(tx, ty)))
+    return fastest[:, first_step:].max(axis=1)
+
+
+def _name(model, kind, i: int) -> str:
+    return mujoco.mj_id2name(model, kind, i) or f"#{i}"
+
+
+def _body_geoms(model, body: int) -> list[int]:
+    return [g for g in range(model.ngeom) if int(model.geom_bodyid[g]) == body]
+
+
+def _collide(model, g1: int, g2: int) -> bool:
+    return bool(model.geom_contype[g1] & model.geom_conaffinity[g2] or
+                model.geom_contype[g2] & model.geom_conaffinity[g1])
+
+
+def check_contact_model(model: mujoco.MjModel, data: mujoco.MjData, rules, where: str) -> dict:
+    """Refuse (ValueError naming the number) a model whose ball could tunnel through a
+    stick, be touched by anything else, be reached by the arm, or not come to rest within
+    ``SETTLE_LIMIT``. ``data`` at rest. Returns the numbers checked."""
+    D = mujoco.mjtDisableBit
+    h = float(model.opt.timestep)
+    if model.opt.disableflags & int(D.mjDSBL_CONTACT):
+        raise ValueError(f"{where}: contacts are disabled (flag contact): nothing could move the ball")
+    ball_geoms = _body_geoms(model, rules.ball_body)
+    stick_geoms = {g for b in rules.stick_body for g in _body_geoms(model, b)}
+    touching = [g for g in stick_geoms if any(_collide(model, g, b) for b in ball_geoms)]
+    if not touching:
+        raise ValueError(f"{where}: no stick geom collides with the ball (contype/conaffinity)")
+    pairs = {(int(a), int(b)) for a, b in zip(model.pair_geom1, model.pair_geom2)}
+    for g in range(model.ngeom):
+        if g in stick_geoms or g in ball_geoms:
+            continue
+        if any(_collide(model, g, b) or (g, b) in pairs or (b, g) in pairs for b in ball_geoms):
+            raise ValueError(f"{where}: geom {_name(model, mujoco.mjtObj.mjOBJ_GEOM, g)!r} collides with the "
+                             "ball: only the sticks may move it (contype/conaffinity, contact pairs)")
+    # tunnelling: the thinnest stick geom that touches the ball, the smallest ball geom
+    r_ball = min(float(model.geom_size[g, 0]) for g in ball_geoms)
+    r_stick = min(float(model.geom_size[g, 0]) for g in touching)
+    step = MAX_TIP_SPEED * h
+    allowed = TUNNEL_FRACTION * (r_ball + r_stick)
+    if step > allowed:
+        need = math.ceil(CONTROL_STEP * MAX_TIP_SPEED / allowed)
+        raise ValueError(
+            f"{where}: timestep {h:.6g} s lets a stick at the fastest speed the DMPs give a held stick "
+            f"({MAX_TIP_SPEED:g} m/s) move {step:.4g} m per physics step, more than {TUNNEL_FRACTION:g} x "
+            f"(ball radius {r_ball:g} + stick radius {r_stick:g}) = {allowed:.4g} m: it could pass through "
+            f"the ball; the timestep must be at most {allowed / MAX_TIP_SPEED:.6g} s "
+            f"(hacob_substeps >= {need}, the servo and weld gains with it)")
+    # contacts that a timestep can resolve: MuJoCo's soft constraints need a time
+    # constant of at least two steps
+    for g in touching + ball_geoms:
+        tc = float(model.geom_solref[g, 0])
+        if 0 < tc < 2 * h * (1 - 1e-12):
+            raise ValueError(f"{where}: geom {_name(model, mujoco.mjtObj.mjOBJ_GEOM, g)!r}: contact time constant "
+                             f"{tc:.6g} s is below 2 x timestep = {2 * h:.6g} s: unstable")
+    # the ball at rest is out of the arm's reach (the paper's premise): a bound on how far
+    # any geom of the arm's tree gets from its first joint, the links stretched: the way
+    # from joint to joint to the geom's centre, each slide joint's range, the geom's bound
+    root = rules.gripper_body
+    while int(model.body_parentid[root]) != 0:
+        root = int(model.body_parentid[root])
+    base = data.xanchor[int(model.body_jntadr[root])][:2]
+    reach = 0.0
+    for g in range(model.ngeom):
+        b = int(model.geom_bodyid[g])
+        if int(model.body_rootid[b]) != root:
+            continue
+        chain = []
+        while b != 0:
+            chain.append(b)
+            b = int(model.body_parentid[b])
+        joints = [j for c in reversed(chain)
+                  for j in range(model.body_jntadr[c], model.body_jntadr[c] + model.body_jntnum[c])]
+        points = [data.xanchor[j][:2] for j in joints] + [data.geom_xpos[g][:2]]
+        length = sum(float(np.linalg.norm(points[i + 1] - points[i])) for i in range(len(points) - 1))
+        slides = sum(float(np.abs(model.jnt_range[j]).max()) for j in joints
+                     if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_SLIDE)
+        reach = max(reach, length + slides + float(model.geom_rbound[g]))
+    ball_gap = float(np.linalg.norm(data.xpos[rules.ball_body][:2] - base)) - r_ball
+    if reach >= ball_gap:
+        raise ValueError(f"{where}: the arm reaches {reach:.4g} from its base and the ball's edge is {ball_gap:.4g} "
+                         "from it: the ball must be out of the arm's reach")
+    # settling: every stick and ball dof damped, explicitly stable, and at rest within
+    # the limit from the fastest push (velocity decays as exp(-t / tau))
+    if model.opt.disableflags & int(D.mjDSBL_DAMPER):
+        raise ValueError(f"{where}: joint damping is disabled (flag damper): the ball would never come to rest")
+    unit, column = np.zeros(model.nv), np.zeros(model.nv)
+    dofs = [int(d) for d in rules.ball_dofs] + [int(d) for s in rules.stick_dofs for d in s]
+    tau_max = 0.0
+    for d in dofs:
+        unit[:] = 0.0
+        unit[d] = 1.0
+        mujoco.mj_mulM(model, data, column, unit)
+        inertia = float(column[d])                   # the dof's own: mass, or inertia about its axis
+        b = float(model.dof_damping[d])
+        joint = _name(model, mujoco.mjtObj.mjOBJ_JOINT, int(model.dof_jntid[d]))
+        if b <= 0:
+            raise ValueError(f"{where}: joint {joint!r} has damping {b:g}: the ball (or a stick it hits) "
+                             "would never come to rest")
+        tau = inertia / b
+        if h / tau > 0.1:
+            raise ValueError(f"{where}: joint {joint!r}: damping {b:g} on inertia {inertia:.4g} decays in "
+                             f"tau = {tau:.4g} s, under 10 timesteps ({10 * h:.4g} s): explicit damping "
+                             "would be inaccurate or unstable")
+        tau_max = max(tau_max, tau)
+    v0 = BALL_SPEED_FACTOR * MAX_TIP_SPEED
+    settle = tau_max * math.log(v0 / REST_SPEED)
+    if settle > SETTLE_LIMIT * CONTROL_STEP:
+        raise ValueError(f"{where}: the slowest damping (tau = {tau_max:.4g} s) takes {settle:.4g} s to bring "
+                         f"{v0:g} m/s under {REST_SPEED:g} m/s, beyond the settling limit of {SETTLE_LIMIT} "
+                         f"control steps ({SETTLE_LIMIT * CONTROL_STEP:g} s)")
+    return {"timestep": h, "step_at_max_speed": step, "tunnel_allowed": allowed, "reach": reach,
+            "ball_gap": ball_gap, "tau_max": tau_max, "settle_bound_s": settle}
+
+
+class MujocoContactWorld(MujocoPlanarWorld):
+    """The planar world whose sticks push the ball. ``xml_path`` selects another MJCF
+    (same names). ``settle_steps``: the control steps the last episode stepped on;
+    ``unsettled``: the episodes that reached ``SETTLE_LIMIT`` still moving."""
+
+    def __init__(self, name: str = "planar_tools_contact", xml_path: str | Path | None = None,
+                 rules: RuleConfig = CONTACT_RULES, dmp: str = DEFAULT_DMP):
+        super().__init__(name, xml_path if xml_path is not None else model_path(MODEL_FILE), rules, dmp)
+        if abs(self.substeps * self.model.opt.timestep - CONTROL_STEP) > 1e-12:
+            raise ValueError(f"{self.xml_path}: {self.substeps} substeps of {self.model.opt.timestep:.6g} s "
+                             f"must make one control step of {CONTROL_STEP} s (the DMP dt)")
+        self.contact_checks = check_contact_model(self.model, self.data, self.rules, str(self.xml_path))
+        # the ramped actuators, the arm's hinges (the fingers' command stays a step: its
+        # sign is the gripper state), and the command that holds each at its rest angle
+        # (a hinge servo's target is pi * command: deadbeat.check_servos)
+        joints = self.model.actuator_trnid[:, 0]
+        self._ramped = np.flatnonzero(self.model.jnt_type[joints] == mujoco.mjtJoint.mjJNT_HINGE)
+        joints = joints[self._ramped]
+        self._ramp_start = self.model.qpos0[self.model.jnt_qposadr[joints]] / math.pi
+        n = self.substeps
+        self._w = np.arange(1, n + 1, dtype=float) / n          # the last weight is exactly 1
+        self._w[-1] = 1.0
+        self._prev = np.empty((N_STEPS, len(self._ramped)))
+        self._watch = np.concatenate([self.rules.ball_dofs, *self.rules.stick_dofs]).astype(int)
+        self.settle_steps = 0
+        self.unsettled = 0
+
+    def _fill_controls(self, ctrl_traj: np.ndarray) -> None:
+        """Each substep j of control step t: joint command (1 - w) c[t-1] + w c[t] with
+        w = (j + 1) / substeps (c[-1]: the rest angles), the gripper's c[t]."""
+        rows = self._commands_by_step
+        rows[:] = ctrl_traj[:, None, :]
+        cur = ctrl_traj[:, self._ramped]
+        prev = self._prev
+        prev[0] = self._ramp_start
+        prev[1:] = cur[:-1]
+        w = self._w[None, :, None]
+        rows[:, :, self._ramped] = (1.0 - w) * prev[:, None, :] + w * cur[:, None, :]
+
+    def _control_step(self, t: int) -> None:
+        """The substeps of control step t one by one, each with its ramped command."""
+        model, data = self.model, self.data
+        ctrl = data.ctrl
+        for row in self._commands_by_step[t]:
+            ctrl[:] = row
+            mujoco.mj_step(model, data)
+
+    def _settle(self) -> None:
+        """Step on, commands held, until every stick and ball dof is at rest or the limit."""
+        model, data, watch = self.model, self.data, self._watch
+        steps = 0
+        while np.abs(data.qvel[watch]).max() >= REST_SPEED:
+            if steps == SETTLE_LIMIT:
+                self.unsettled += 1
+                break
+            mujoco.mj_step(model, data, self.substeps)
+            steps += 1
+        if steps:
+            mujoco.mj_kinematics(model, data)
+        self.settle_steps = steps

@@ -1,0 +1,340 @@
+"""The contact world: the ball moves only when a stick pushes it, never through it, and
+comes to rest; the arm, the grasp and the outcome are planar_tools'; bad physics is
+refused at load.
+
+The fastest a point of a held stick moves, measured on the ramped joint paths of 100 000
+random motor vectors (``planar_contact.held_stick_speeds``, forestier2017, stick 1 as if
+held from step 2), is 102.0 m/s; MAX_TIP_SPEED is that number, and the sweep test drives a
+stick through the ball at it.
+"""
+import math
+import re
+
+import mujoco
+import numpy as np
+import pytest
+
+from hacob_mj import envs
+from hacob_mj.bench.world import search_episodes
+from hacob_mj.envs import planar_contact as C
+from hacob_mj.envs import planar_spec as P
+from hacob_mj.envs.planar_contact import MujocoContactWorld
+from hacob_mj.paths import model_path
+
+from test_kinematic_rules import CLOSED, HANDLE1, OPEN, offset_from, trajectory
+
+MEASURED_TIP_SPEED = 102.0          # m/s, over 100 000 random episodes (module docstring)
+BALL = P.LAYOUT.span("ball_x", "ball_y")
+HAND = P.LAYOUT.span("hand_x", "gripper")
+MAGNETS = P.LAYOUT.span("stick1_x", "stick2_y")
+REST_BALL = np.array(P.BALL_REST)
+
+
+@pytest.fixture(scope="module")
+def world():
+    return envs.load("planar_tools_contact")
+
+
+@pytest.fixture(scope="module")
+def magnet():
+    return envs.load("planar_tools")
+
+
+@pytest.fixture(scope="module")
+def searched():
+    """Motor parameters whose kinematic episode grasps a stick / moves the ball."""
+    stick, obj = search_episodes(envs.load("planar_tools_kinematic"), 40, 200, seed=2016, scan=20000)
+    return stick, obj
+
+
+@pytest.fixture(scope="module")
+def pushing(world, searched):
+    """(motor parameters, outcomes) of 16 episodes that move the ball in the contact world."""
+    M = searched[1][:40]
+    S = world.execute_batch(M)
+    moved = np.abs(S[:, BALL] - REST_BALL).max(axis=1) > 0.01
+    assert moved.sum() >= 16
+    return M[moved][:16], S[moved][:16]
+
+
+def retimed(substeps: int, text: str | None = None) -> str:
+    """The contact MJCF with another number of substeps, every gain that depends on the
+    timestep following it (servos, welds, contact time constants): only the timestep differs."""
+    text = model_path("planar_tools_contact.xml").read_text() if text is None else text
+    h = C.CONTROL_STEP / substeps
+    kp, kv = 1 / h ** 2, 1 / h
+    for old, new in (
+        (r'timestep="[^"]*"', f'timestep="{h!r}"'),
+        (r'name="hacob_substeps" data="\d+"', f'name="hacob_substeps" data="{substeps}"'),
+        (r'<equality solref="[^"]*"', f'<equality solref="{-kp!r} {-kv!r}"'),
+        (r'gainprm="9079202.768874502" biasprm="[^"]*"', f'gainprm="{math.pi * kp!r}" biasprm="0 {-kp!r} {-kv!r}"'),
+        (r'gainprm="578" biasprm="[^"]*"',
+         f'gainprm="{0.0002 * kp!r}" biasprm="{0.0002 * kp!r} {-0.01 * kp!r} {-0.01 * kv!r}"'),
+        (r'solref="0.0011764705882352942 1"', f'solref="{2 * h!r} 1"'),
+    ):
+        text, n = re.subn(old, new, text)
+        assert n >= 1, old
+    return text
+
+
+def write(tmp_path, text: str, name="contact.xml"):
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def stick_geoms(world):
+    return [g for b in world.rules.stick_body for g in range(world.model.ngeom) if world.model.geom_bodyid[g] == b]
+
+
+# ---------------------------------------------------------------- the world and its model
+def test_registered_in_every_dmp_set_with_the_planar_spec():
+    from hacob_mj.dmp import DMP_SETS
+    for dmp in DMP_SETS:
+        name = envs.dmp_world_name("planar_tools_contact", dmp)
+        assert name in envs.names() and envs.portable(name)
+        spec, planar = envs.spec(name), envs.spec(envs.dmp_world_name("planar_tools", dmp))
+        assert spec.name == name and spec.dmp == dmp and spec.layout == planar.layout
+        assert spec.behaviour == planar.behaviour
+    assert envs.load("planar_tools_contact_pydmps2014").dmp.name == "pydmps2014"
+
+
+def test_the_model_has_no_magnet_and_only_sticks_touch_the_ball(world):
+    model = world.model
+    assert model.neq == 2 and not world.rules.magnet_weld            # the two grasp welds only
+    assert not model.opt.disableflags & int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+    ball = [g for g in range(model.ngeom) if model.geom_bodyid[g] == world.rules.ball_body]
+    sticks = set(stick_geoms(world))
+    for g in range(model.ngeom):
+        for b in ball:
+            touches = bool(model.geom_contype[g] & model.geom_conaffinity[b] or
+                           model.geom_contype[b] & model.geom_conaffinity[g])
+            assert touches == (g in sticks)
+    # the sticks do not touch each other
+    assert not any(model.geom_contype[g] & model.geom_conaffinity[k] for g in sticks for k in sticks)
+    checks = world.contact_checks
+    assert checks["step_at_max_speed"] <= checks["tunnel_allowed"] == pytest.approx(0.065)
+    assert checks["reach"] == pytest.approx(1.1115, abs=1e-4) and checks["ball_gap"] == pytest.approx(1.15)
+    assert checks["tau_max"] == pytest.approx(0.05, rel=1e-3)
+    assert checks["settle_bound_s"] < C.SETTLE_LIMIT * C.CONTROL_STEP
+
+
+def test_deadbeat_checks_hold_for_the_arm_and_the_grasp_welds(world):
+    from hacob_mj.envs.deadbeat import MAX_EXTRA_INERTIA, check_model, extra_inertia
+    check_model(world.model, world.data, world.rules, "contact")
+    assert 0 < max(extra_inertia(world.model, world.data, world.rules).values()) < 0.5 * MAX_EXTRA_INERTIA
+    assert len(world.rules.welds) == 2
+
+
+def test_joint_targets_ramp_across_the_substeps_and_end_on_the_command(world):
+    cmd = world.commands(np.random.default_rng(3).uniform(-1, 1, 12))
+    ctrl = cmd[:, world.command_of_actuator]
+    world._fill_controls(ctrl)
+    rows = world._commands_by_step.copy()
+    assert rows[:, -1].tobytes() == ctrl.tobytes()               # each step ends on its command
+    joints, n = world._ramped, world.substeps
+    start = np.concatenate([np.zeros((1, len(joints))), ctrl[:-1, joints]])      # from the rest angles
+    w = (np.arange(n) + 1.0) / n
+    np.testing.assert_allclose(rows[:, :, joints], start[:, None] + w[None, :, None] * (ctrl[:, None, joints]
+                                                                                        - start[:, None]), atol=1e-15)
+    gripper = np.flatnonzero(world.command_of_actuator == 3)
+    assert (rows[:, :, gripper] == ctrl[:, None, gripper]).all()   # the gripper's command is a step
+
+
+def test_arm_grasp_and_samples_are_planar_tools(world, magnet, searched):
+    """Where the ball meets no stick, the outcome is planar_tools' to the physics' precision:
+    same grasps (the sticks' samples), same hand, same gripper."""
+    M = np.concatenate([np.random.default_rng(4).uniform(-1, 1, (20, 12)), searched[0][:30]])
+    S, R = world.execute_batch(M), magnet.execute_batch(M)
+    quiet = (S[:, BALL] == REST_BALL).all(axis=1) & (R[:, BALL] == REST_BALL).all(axis=1)
+    assert quiet.sum() >= 40
+    assert np.abs(S[:, HAND] - R[:, HAND]).max() < 1e-5
+    assert (S[:, P.LAYOUT.span("gripper")] == R[:, P.LAYOUT.span("gripper")]).all()
+    assert np.abs(S[quiet][:, MAGNETS] - R[quiet][:, MAGNETS]).max() < 1e-4
+    moved = (np.abs(R[:, MAGNETS] - magnet.execute(np.zeros(12))[MAGNETS]) > 0.01).any(axis=1)
+    assert moved.sum() >= 25                                        # the grasps were exercised
+
+
+# ---------------------------------------------------------------- only a stick moves the ball
+def test_the_ball_moves_only_through_a_sticks_contact(pushing):
+    """The same episodes, with the sticks' collision bits cleared: the ball never moves."""
+    M = np.concatenate([np.random.default_rng(5).uniform(-1, 1, (20, 12)), pushing[0]])
+    ghost = MujocoContactWorld()
+    ghost.model.geom_contype[stick_geoms(ghost)] = 0
+    S = ghost.execute_batch(M)
+    assert (S[:, BALL] == REST_BALL).all()
+    assert (S[:, P.LAYOUT.index("box")] == 0).all() and (S[:, P.LAYOUT.index("dist")] == pytest.approx(0.2))
+    assert (np.abs(pushing[1][:, BALL] - REST_BALL).max(axis=1) > 0.01).all()
+
+
+# ---------------------------------------------------------------- no tunnelling
+def test_the_measured_tip_speed_is_max_tip_speed(searched):
+    """The fastest held-stick speed of 5 000 random and the grasping and ball-moving
+    episodes is below MAX_TIP_SPEED, which is the 100 000-episode measurement."""
+    assert C.MAX_TIP_SPEED == MEASURED_TIP_SPEED
+    M = np.concatenate([np.random.default_rng(0).uniform(-1, 1, (5000, 12)), *searched])
+    assert 60 < C.held_stick_speeds(M, samples=9).max() <= C.MAX_TIP_SPEED
+
+
+def test_the_simulated_held_sticks_are_no_faster_than_measured(searched):
+    """Per substep, a held stick's handle and magnet move no faster than the ramped joint
+    paths say (the measurement is the simulation's)."""
+    world = MujocoContactWorld()
+    rules, data = world.rules, world.data
+    fastest = [0.0]
+
+    def recording(t):
+        before = [(data.site_xpos[h].copy(), data.site_xpos[m].copy())
+                  for h, m, held in zip(rules.handle_site, rules.magnet_site, rules.held) if held]
+        model, ctrl = world.model, data.ctrl
+        for row in world._commands_by_step[t]:
+            ctrl[:] = row
+            mujoco.mj_step(model, data)
+            mujoco.mj_kinematics(model, data)
+            now = [(data.site_xpos[h].copy(), data.site_xpos[m].copy())
+                   for h, m, held in zip(rules.handle_site, rules.magnet_site, rules.held) if held]
+            for (h0, m0), (h1, m1) in zip(before, now):
+                fastest[0] = max(fastest[0], np.linalg.norm(h1 - h0), np.linalg.norm(m1 - m0))
+            before = now
+
+    world._control_step = recording
+    M = searched[0][:15]
+    world.execute_batch(M)
+    del world._control_step
+    bound = C.held_stick_speeds(M).max()
+    assert 20 < fastest[0] / world.model.opt.timestep <= 1.01 * bound
+
+
+def sweep_commands():
+    """Grasp stick 1, stretch the arm to the left (the stick along it, 1.0-1.6 from the
+    base), then turn joint 1 by pi in one control step: clockwise over the ball's side,
+    the stick's point at radius r moving at pi r / 0.04 s."""
+    q_grasp = offset_from(HANDLE1, 0.05, q0=(0.5, 0.3, 0.2))
+    return trajectory([(0, q_grasp, OPEN), (5, q_grasp, CLOSED), (10, np.array([0.5, 0.0, 0.0]), CLOSED),
+                       (20, np.array([-0.5, 0.0, 0.0]), CLOSED)])
+
+
+def sweeps(world, speed, phases=16):
+    """The ball's displacement at the end of each sweep, and the deepest a stick got into
+    it: the ball at the radius where the stick moves at ``speed``, just before the top, at
+    ``phases`` offsets spanning one substep's turn."""
+    radius = speed * C.CONTROL_STEP / math.pi
+    ball = world.rules.ball_body
+    model, data = world.model, world.data
+    deepest = [0.0]
+
+    def substeps(t):                 # world._control_step, noting every contact's depth
+        for row in world._commands_by_step[t]:
+            data.ctrl[:] = row
+            mujoco.mj_step(model, data)
+            if data.ncon:
+                deepest[0] = max(deepest[0], -float(data.contact.dist[:data.ncon].min()))
+
+    world._control_step = substeps
+    ends = []
+    try:
+        for k in range(phases):
+            angle = math.pi / 2 - k / phases * math.pi / world.substeps
+            model.body_pos[ball, :2] = radius * math.cos(angle), radius * math.sin(angle)
+            rec = world.run_commands(sweep_commands())
+            assert rec["held"][6:, 0].all()
+            ends.append(rec["ball"][-1, :2] - model.body_pos[ball, :2])
+    finally:
+        del world._control_step
+    return np.array(ends), deepest[0]
+
+
+def test_a_stick_swept_at_the_fastest_speed_pushes_the_ball_never_through_it():
+    world = MujocoContactWorld()
+    moved, deepest = sweeps(world, C.MAX_TIP_SPEED)
+    # at the top the stick moves along +x: at every phase the ball goes that way, far
+    assert (moved[:, 0] > 5.0).all(), moved
+    # and the stick's axis never reached the ball's centre (measured: 0.058)
+    assert 0.03 < deepest < world.contact_checks["tunnel_allowed"]
+
+
+def test_the_sweep_catches_tunnelling_with_a_coarse_timestep(tmp_path, monkeypatch):
+    """The same sweeps at 17 substeps (0.24 m per substep): the stick passes through the
+    ball at some phases, so the test above would see tunnelling."""
+    monkeypatch.setattr(C, "MAX_TIP_SPEED", 20.0)                   # let the load check pass
+    coarse = MujocoContactWorld(xml_path=write(tmp_path, retimed(17)))
+    moved = np.linalg.norm(sweeps(coarse, MEASURED_TIP_SPEED, phases=8)[0], axis=1)
+    assert (moved < 0.3).any() and (moved > 5.0).any()
+
+
+# ---------------------------------------------------------------- determinism
+def test_same_seed_same_bytes_and_every_path_agrees(world, searched, pushing):
+    M = np.concatenate([np.random.default_rng(7).uniform(-1, 1, (6, 12)), searched[0][:6], pushing[0][:6]])
+    a = world.execute_batch(M)
+    assert a.tobytes() == world.execute_batch(M).tobytes()
+    assert np.array([world.execute(m) for m in M[::-1]])[::-1].tobytes() == a.tobytes()
+    assert MujocoContactWorld().execute_batch(M).tobytes() == a.tobytes()
+    # every control step under the rules, one mj_step per substep (run_episode) against
+    # the native stretches of execute
+    assert np.array([world.run_episode(m)["outcome"] for m in M]).tobytes() == a.tobytes()
+    assert (np.abs(a[:, BALL] - REST_BALL).max(axis=1) > 0.01).sum() >= 6
+
+
+# ---------------------------------------------------------------- settling
+def test_the_ball_comes_to_rest_within_the_limit(pushing):
+    world = MujocoContactWorld()
+    steps = []
+    for m in pushing[0]:
+        world.execute(m)
+        steps.append(world.settle_steps)
+        watch = world._watch
+        assert np.abs(world.data.qvel[watch]).max() < C.REST_SPEED
+    assert world.unsettled == 0 and max(steps) < C.SETTLE_LIMIT
+    assert max(steps) >= 2                        # some episodes end with the ball still moving
+
+
+# ---------------------------------------------------------------- refused at load
+def _edit(pattern, replacement, count=1):
+    def edit(text):
+        new, n = re.subn(pattern, replacement, text, count=count)
+        assert n == count or count == 0, pattern
+        return new
+    return edit
+
+
+@pytest.mark.parametrize("edit,match", [
+    # half the substeps, the gains following: 0.12 m per substep at the fastest speed
+    (lambda t: retimed(34, t), r"timestep 0.00117647 s .* move 0.12 m per physics step, more than 1 x "
+                               r"\(ball radius 0.05 \+ stick radius 0.015\) = 0.065 m.*hacob_substeps >= 63"),
+    # ... or the timestep alone: the servos are no longer deadbeat (deadbeat.py)
+    (_edit(r'timestep="[^"]*"', 'timestep="0.0005"'), r"actuator 'joint1'.*timestep 0.0005 needs kp"),
+    # a thinner ball
+    (_edit(r'class="ball_geom" type="sphere" size="0.05"', 'class="ball_geom" type="sphere" size="0.03"'),
+     r"ball radius 0.03 \+ stick radius 0.015\) = 0.045 m"),
+    # the ball within the arm's reach
+    (_edit(r'<body name="ball" sleep="init" pos="0 1.2 0">', '<body name="ball" sleep="init" pos="0 1.1 0">'),
+     r"the arm reaches 1.112 from its base and the ball's edge is 1.05"),
+    # an arm link that touches the ball
+    (_edit(r'<geom name="segment3" ', '<geom name="segment3" contype="2" '),
+     r"geom 'segment3' collides with the ball"),
+    # no damping on the ball: it would never come to rest
+    (_edit(r'<joint name="ball_x" class="planar_x" damping="0.002"/>', '<joint name="ball_x" class="planar_x"/>'),
+     r"joint 'ball_x' has damping 0"),
+    (_edit(r'<flag ', '<flag damper="disable" '), r"joint damping is disabled"),
+    # too little: 1 s to decay e-fold, 12 s to rest
+    (_edit(r'damping="0.002"', 'damping="0.0001"', count=2),
+     r"tau = 1 s\) takes 12.23 s to bring 204 m/s under 0.001 m/s, beyond the settling limit of 25"),
+    (_edit(r'<flag ', '<flag contact="disable" '), r"contacts are disabled"),
+    # contacts stiffer than the timestep can integrate
+    (_edit(r'solref="0.0011764705882352942 1"', 'solref="0.001 1"', count=2),
+     r"contact time constant 0.001 s is below 2 x timestep = 0.00117647 s"),
+])
+def test_bad_physics_is_refused_at_load_with_the_number(tmp_path, edit, match):
+    text = model_path("planar_tools_contact.xml").read_text()
+    new = edit(text)
+    assert new != text
+    with pytest.raises(ValueError, match=match):
+        MujocoContactWorld(xml_path=write(tmp_path, new))
+
+
+def test_list_shows_the_contact_worlds(capsys):
+    from hacob_mj.cli import main
+    assert main(["list"]) == 0
+    out = capsys.readouterr().out
+    for name in ("planar_tools_contact ", "planar_tools_contact_pydmps2014 ", "planar_tools_contact_explauto2016 "):
+        assert name in out
