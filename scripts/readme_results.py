@@ -1,12 +1,13 @@
-"""Rewrite the numbers of README.md's "Results" section from the two studies' reports.
+"""Rewrite the numbers of README.md's "Results" section from the studies' reports.
 
-    .venv/bin/python scripts/readme_results.py          # after `hacob-mj analyze` of both studies
+    .venv/bin/python scripts/readme_results.py          # after `hacob-mj analyze` of the studies
 
 Everything between ``<!-- results:begin -->`` and ``<!-- results:end -->`` in README.md is
-regenerated from ``results/cogsci2016/report/report.json`` (kinematic) and
-``results/cogsci2016-mujoco/report/report.json`` (MuJoCo): the trial counts, the
-verdicts on the paper's findings, the object-cell medians and Table 1. Nothing is typed
-by hand, so the README cannot drift from the reports.
+regenerated from ``results/cogsci2016/report/report.json`` (kinematic),
+``results/cogsci2016-mujoco/report/report.json`` (MuJoCo, once it has trials on the default
+DMP) and ``results/pydmps2014/cogsci2016/report/report.json`` (the superseded study): the
+trial counts, the verdicts on the paper's findings, Fig. 5's medians beside the authors'
+and Table 1. Nothing is typed by hand, so the README cannot drift from the reports.
 """
 from __future__ import annotations
 
@@ -22,7 +23,10 @@ from hacob_mj.analysis.published import PAPER_ORDER, TABLE1  # noqa: E402
 
 BEGIN, END = "<!-- results:begin -->", "<!-- results:end -->"
 STUDIES = {"kinematic": ROOT / "results/cogsci2016/report/report.json",
-           "MuJoCo": ROOT / "results/cogsci2016-mujoco/report/report.json"}
+           "MuJoCo": ROOT / "results/cogsci2016-mujoco/report/report.json",
+           "kinematic, pydmps2014 (superseded)": ROOT / "results/pydmps2014/cogsci2016/report/report.json"}
+REQUIRED = ("kinematic", "kinematic, pydmps2014 (superseded)")   # the MuJoCo study may not have started
+FIG5_ROWS = ("hand", "stick_1", "stick_2", "object", "box_authors")
 
 
 def seeds_text(report: dict) -> str:
@@ -48,42 +52,69 @@ def cell(report: dict, condition: str, key: str) -> str:
 
 
 def block(reports: dict[str, dict]) -> str:
-    kin, mj = reports["kinematic"], reports["MuJoCo"]
-    lines = [f"**So far:** the kinematic study has {seeds_text(kin)}; the MuJoCo study has "
-             f"{seeds_text(mj)}. The plan to grow both to the paper's 100 per condition is in "
-             "[`results/README.md`](results/README.md).", ""]
+    kin = reports["kinematic"]
+    old = reports["kinematic, pydmps2014 (superseded)"]
+    mj = reports.get("MuJoCo")
+    lines = [f"**So far**, on the default (forestier2017) DMP: the kinematic study has {seeds_text(kin)}; "
+             + (f"the MuJoCo study has {seeds_text(mj)}. " if mj else "the MuJoCo study has not started. ")
+             + f"The superseded pydmps2014 kinematic study ({seeds_text(old)}) is in "
+             "[`results/pydmps2014/`](results/pydmps2014/README.md). The plan to grow the studies to the "
+             "paper's 100 per condition is in [`results/README.md`](results/README.md).", ""]
     lines.append("![headline](results/cogsci2016/report/fig_headline.png)")
     lines.append("")
-    lines.append("- Reports: [kinematic world](results/cogsci2016/report/report.md),")
-    lines.append("  [MuJoCo world](results/cogsci2016-mujoco/report/report.md), and the two")
-    lines.append("  [side by side](results/compare/compare.md).")
+    lines.append("- Reports: [kinematic world](results/cogsci2016/report/report.md)"
+                 + (", [MuJoCo world](results/cogsci2016-mujoco/report/report.md)" if mj else "")
+                 + ", [pydmps2014 kinematic world](results/pydmps2014/cogsci2016/report/report.md).")
     for name, report in reports.items():
+        if report is None:
+            continue
         verdicts = "; ".join(f"{f['finding']}: **{f['verdict']}**" for f in report["findings"])
         fewest = min(v["trials"] for v in report["conditions"].values())
         caveat = f" (only {fewest} trial(s) in some condition: too few to judge)" if fewest < 5 else ""
         lines.append(f"- The report's verdicts on the paper's findings, {name} world{caveat}: {verdicts}.")
-    obj = next(f for f in kin["findings"] if f["finding"] == "object exploration ordering")
-    pairs = ", ".join(f"{c} {obj['ours'][c]:.0f} / {obj['paper'][c]}"
-                      for c in sorted(obj["ours"], key=lambda c: -obj["ours"][c]))
-    lines.append(f"- Object cells, kinematic median against the paper's: {pairs}.")
+    fig5 = kin["published"]["fig5"]
+    lines += ["", "Fig. 5 at 100 000 iterations, medians: ours (kinematic, forestier2017) / the authors' "
+              "(exact, 100 trials) / ours on pydmps2014. Bold: our median outside the authors' quartiles.", "",
+              "| condition | " + " | ".join(m.replace("_", " ").replace("box authors", "boxes") for m in FIG5_ROWS) + " |",
+              "| --- |" + " ---: |" * len(FIG5_ROWS)]
+    for c in PAPER_ORDER:
+        if c not in kin["conditions"]:
+            continue
+        cells = []
+        for m in FIG5_ROWS:
+            ours = kin["conditions"][c]["exploration"][m]["median"]
+            out = kin["conditions"][c].get("exploration_vs_paper", {}).get(m, {}).get("median_outside_paper_quartiles")
+            was = old["conditions"].get(c, {}).get("exploration", {}).get(m, {}).get("median")
+            mine = f"**{ours:g}**" if out else f"{ours:g}"
+            cells.append(f"{mine} / {fig5[m][c]['median']:g} / {was:g}" if was is not None else f"{mine} / {fig5[m][c]['median']:g}")
+        lines.append(f"| {c} | " + " | ".join(cells) + " |")
+    cols = [(n, r) for n, r in reports.items() if r is not None]
     lines += ["", "Table 1, ours beside the paper's. The waves rule's measured bias is printed beside each",
               "count in the reports.", "",
-              "| condition | trials meeting the criteria: paper (of 100) | kinematic | MuJoCo "
-              "| median abrupt changes: paper | kinematic | MuJoCo |",
-              "| --- | ---: | ---: | ---: | ---: | ---: | ---: |"]
+              "| condition | trials meeting the criteria: paper (of 100) | " + " | ".join(n for n, _ in cols)
+              + " | median abrupt changes: paper | " + " | ".join(n for n, _ in cols) + " |",
+              "| --- |" + " ---: |" * (2 + 2 * len(cols))]
     for c in PAPER_ORDER:
         t = TABLE1[c]
-        lines.append(f"| {c} | {t['waves_valid']} | {cell(kin, c, 'waves')} | {cell(mj, c, 'waves')} "
-                     f"| {t['abrupt_changes_median']} | {cell(kin, c, 'abrupt')} | {cell(mj, c, 'abrupt')} |")
+        lines.append(f"| {c} | {t['waves_valid']} | " + " | ".join(cell(r, c, 'waves') for _, r in cols)
+                     + f" | {t['abrupt_changes_median']} | " + " | ".join(cell(r, c, 'abrupt') for _, r in cols) + " |")
     return "\n".join(lines)
 
 
-def main() -> int:
-    missing = [str(p) for p in STUDIES.values() if not p.is_file()]
+def load_reports() -> dict[str, dict | None]:
+    """The studies' report.json files (None for an optional one not there yet)."""
+    missing = [str(STUDIES[n]) for n in REQUIRED if not STUDIES[n].is_file()]
     if missing:
-        print(f"no report at {', '.join(missing)}: run `hacob-mj analyze` on the study first", file=sys.stderr)
+        raise FileNotFoundError(f"no report at {', '.join(missing)}: run `hacob-mj analyze` on the study first")
+    return {n: json.loads(p.read_text()) if p.is_file() else None for n, p in STUDIES.items()}
+
+
+def main() -> int:
+    try:
+        reports = load_reports()
+    except FileNotFoundError as err:
+        print(err, file=sys.stderr)
         return 2
-    reports = {name: json.loads(path.read_text()) for name, path in STUDIES.items()}
     readme = ROOT / "README.md"
     text = readme.read_text()
     if BEGIN not in text or END not in text:
@@ -92,7 +123,8 @@ def main() -> int:
     new = re.sub(re.escape(BEGIN) + ".*?" + re.escape(END), lambda _: f"{BEGIN}\n{block(reports)}\n{END}",
                  text, count=1, flags=re.S)
     readme.write_text(new)
-    print("README.md: Results block rewritten from", ", ".join(str(p.relative_to(ROOT)) for p in STUDIES.values()))
+    print("README.md: Results block rewritten from",
+          ", ".join(str(STUDIES[n].relative_to(ROOT)) for n, r in reports.items() if r is not None))
     return 0
 
 
