@@ -1,8 +1,8 @@
 """The trial summary file: everything the report needs from one trial, in a few kilobytes.
 
 A trial file of the paper's scale is about 8 MB (a 100k H-P-AMB trial of the kinematic
-world: 8.2 MB), so a study's trial files stay out of git; their summaries are committed instead (``results/<study>/summaries``) and the report is
-regenerated from them alone. A summary is one ``.npz`` of small arrays plus a JSON
+world: 8.2 MB), so a study's trial files stay out of git; their summaries are committed
+instead (``results/<study>/summaries``) and the report is regenerated from them alone. A summary is one ``.npz`` of small arrays plus a JSON
 ``meta``, read with ``allow_pickle=False`` and written atomically, named after its trial:
 ``trial-<seed>.npz`` -> ``trial-<seed>.summary.npz``. Arrays (bins = episodes // 100, the
 incomplete last bin left out as the behaviour curves leave it):
