@@ -1,11 +1,6 @@
 """hacob-mj: HACOB (Forestier & Oudeyer, CogSci 2016) reproduced in MuJoCo."""
-__version__ = "0.1.0"
-
-# The thread-count variables of the BLAS / OpenMP libraries numpy may use. A trial is
-# sequential and parallelism is across trials, so each process wants one thread: the CLI
-# defaults them to 1 (before numpy loads), suite workers and Ray tasks are given 1.
-THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
-               "BLIS_NUM_THREADS", "VECLIB_MAXIMUM_THREADS", "NUMEXPR_NUM_THREADS")
+from .threads import THREAD_VARS  # noqa: F401  (re-exported)
+from .version import __version__  # noqa: F401  (re-exported)
 
 
 def __getattr__(name):

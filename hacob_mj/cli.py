@@ -16,7 +16,7 @@ import importlib
 import os
 import sys
 
-from hacob_mj import THREAD_VARS  # noqa: E402 (no numpy import there)
+from hacob_mj.threads import THREAD_VARS  # noqa: E402 (no numpy import there)
 
 # One BLAS thread (multi-threaded BLAS on small products was measured 10-20x slower on a
 # busy machine); it must be set before numpy is first imported, hence here. A value the

@@ -1,6 +1,6 @@
-"""The package has no import cycles between its modules (lazy imports inside functions
-count too). Imports of a package's ``__init__`` are left out: importing any submodule
-imports its packages first anyway."""
+"""The package has no import cycles between its modules. Every edge counts: lazy imports
+inside functions, imports under ``TYPE_CHECKING``, and imports of and by a package's
+``__init__`` (importing a submodule runs its packages' ``__init__`` first)."""
 import ast
 from pathlib import Path
 
@@ -23,7 +23,7 @@ def module_graph() -> dict[str, set[str]]:
                 base = package.split(".")[: len(package.split(".")) - node.level + 1] if node.level else []
                 target = ".".join(base + ([node.module] if node.module else []))
                 targets.update(f"{target}.{a.name}" if f"{target}.{a.name}" in files else target for a in node.names)
-        graph[name] = {t for t in targets if t in files and t != name and files[t].name != "__init__.py"}
+        graph[name] = {t for t in targets if t in files and t != name}
     return graph
 
 
@@ -55,6 +55,8 @@ def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
 def test_no_import_cycles():
     graph = module_graph()
     assert "hacob_mj.experiment.worker" in graph["hacob_mj.experiment.ray_executor"]   # the graph is read
+    assert "hacob_mj.agent.strategies" in graph["hacob_mj.agent.architecture"]         # __init__ edges too
+    assert "hacob_mj.experiment.trial" in graph["hacob_mj"]                             # and lazy ones
     assert cycles(graph) == []
 
 

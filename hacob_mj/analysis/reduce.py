@@ -15,7 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import __version__, envs
+from .. import envs
+from ..version import __version__
 from ..experiment import log as trial_log
 from . import summary as sfile
 from . import waves

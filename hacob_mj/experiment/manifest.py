@@ -18,7 +18,7 @@ import time
 from pathlib import Path
 from typing import Callable
 
-from .. import __version__
+from ..version import __version__
 from . import log as trial_log
 from .atomic import write_json_atomic
 from .plan import TrialTask

@@ -18,7 +18,7 @@ from collections import deque
 from multiprocessing.connection import wait as mp_wait
 from pathlib import Path
 
-from .. import THREAD_VARS
+from ..threads import THREAD_VARS
 from .plan import TrialTask
 from .worker import DEFAULT_TRIAL, ProgressBatcher, execute
 

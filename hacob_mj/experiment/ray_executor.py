@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .. import THREAD_VARS
+from ..threads import THREAD_VARS
 from .plan import TrialTask
 from .worker import DEFAULT_TRIAL, ProgressBatcher, execute
 

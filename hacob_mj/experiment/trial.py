@@ -14,7 +14,7 @@ from typing import Callable
 
 import numpy as np
 
-from .. import __version__
+from ..version import __version__
 from ..agent.architecture import Learner
 from ..agent.conditions import Condition, make_condition, with_overrides
 from .log import TrialLog, save_timing

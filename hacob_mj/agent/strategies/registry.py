@@ -12,16 +12,16 @@ start with only the built-in rules; an import path lets them find a rule of the 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Callable, Protocol
+from typing import Any, Callable, Protocol
 
 import numpy as np
 
 from ...imports import resolve
 
-if TYPE_CHECKING:                         # the interfaces name them; nothing is imported
-    from ..architecture import Learner
-    from ..conditions import Condition
-    from ..modules import LearningModule
+# The interfaces take the learner (``architecture.Learner``) and its modules
+# (``modules.LearningModule``), which build their rules from this registry: typed Any here,
+# so that the registry imports neither (no import cycle, not even for type checkers).
+Learner = LearningModule = Any
 
 
 class ModelBabbling(Protocol):
