@@ -47,14 +47,18 @@ def check_writable(path: str | os.PathLike, what: str = "output") -> Path:
     path = Path(path)
     if path.is_dir():
         raise ValueError(f"{what} {path} is a folder; give a file name")
-    folder = path.parent
+    _check_nearest_folder(path, path.parent, what)
+    return path
+
+
+def _check_nearest_folder(path: Path, folder: Path, what: str) -> None:
+    """The nearest existing folder at or above ``folder`` is a folder we may write in."""
     while not folder.exists() and folder != folder.parent:
         folder = folder.parent
     if not folder.is_dir():
         raise ValueError(f"{what} {path}: {folder} is a file, not a folder")
     if not os.access(folder, os.W_OK | os.X_OK):
         raise ValueError(f"{what} {path}: cannot write in {folder} (permission denied)")
-    return path
 
 
 def check_folder(path: str | os.PathLike, what: str = "output folder") -> Path:
@@ -64,13 +68,7 @@ def check_folder(path: str | os.PathLike, what: str = "output folder") -> Path:
     path = Path(path)
     if path.exists() and not path.is_dir():
         raise ValueError(f"{what} {path} is a file, not a folder")
-    folder = path
-    while not folder.exists() and folder != folder.parent:
-        folder = folder.parent
-    if not folder.is_dir():
-        raise ValueError(f"{what} {path}: {folder} is a file, not a folder")
-    if not os.access(folder, os.W_OK | os.X_OK):
-        raise ValueError(f"{what} {path}: cannot write in {folder} (permission denied)")
+    _check_nearest_folder(path, path, what)
     return path
 
 
