@@ -19,8 +19,9 @@ from .nn_index import ExactIndex
 from .prefix_knn import prefix_knn_blocks
 
 
-class GoalSpace:
-    """Goal sampling, competence and the scored goals' competences, shared by the measures."""
+class ScoredGoals:
+    """Goal sampling, competence and the scored goals' competences, shared by the measures
+    (the base of an interest measure: docs/extending.md, "Adding a curiosity rule")."""
 
     def __init__(self, low, high, floor: float = 0.1):
         self.low = np.asarray(low, dtype=float)
@@ -50,7 +51,8 @@ class GoalSpace:
         d = math.sqrt(float(diff @ diff))
         return -max(d, self.floor) / self.diagonal
 
-    def _store(self, c: float) -> None:
+    def record(self, c: float) -> None:
+        """Add the competence ``c`` of a scored goal."""
         n = self._n
         if n == self._c.shape[0]:
             self._c = np.concatenate([self._c, np.empty(n)])
@@ -58,7 +60,7 @@ class GoalSpace:
         self._n = n + 1
 
 
-class InterestModel(GoalSpace):
+class InterestModel(ScoredGoals):
     """Local progress (docs/model.md#interest-model): the interest of a goal is |c - mean c of the k stored
     goals nearest to it|; the module interest moves towards it at rate 1 / rate.
 
@@ -146,10 +148,10 @@ class InterestModel(GoalSpace):
     def add(self, goal, c: float) -> None:
         """Store a scored goal (without touching the module interest)."""
         self._goals.add(goal)
-        self._store(c)
+        self.record(c)
 
 
-class GlobalProgress(GoalSpace):
+class GlobalProgress(ScoredGoals):
     """Global progress: the module interest is |mean of the second half - mean of the first
     half| of the last ``window`` competences (0 with fewer than 2), where the goals were
     does not matter. The 2016 code's interest model had this mode beside the local one."""
@@ -170,5 +172,5 @@ class GlobalProgress(GoalSpace):
     def update(self, goal, reached) -> tuple[float, float]:
         """Score and store a goal: returns (competence, the module interest after it)."""
         c = self.competence(goal, reached)
-        self._store(c)
+        self.record(c)
         return c, self.interest
