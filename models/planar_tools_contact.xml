@@ -152,7 +152,7 @@
     <camera name="top" pos="0 0.45 4.4" fovy="50"/>
     <geom name="floor" type="plane" pos="0 0.45 -0.08" size="2.4 2.4 0.1" material="floor" group="0"/>
 
-    <!-- the ten boxes of DESIGN.md section 3 (static, numbered by their order here) -->
+    <!-- the ten boxes of docs/model.md#the-world (static, numbered by their order here) -->
     <geom name="box1" class="box" pos="-1.4 0.0 -0.05"/>
     <geom name="box2" class="box" pos="-1.1 1.1 -0.05"/>
     <geom name="box3" class="box" pos="0.0 1.4 -0.05"/>

@@ -1,5 +1,5 @@
 """Random motor babbling in the contact world beside the magnet world, on the same motor
-parameters: the behaviour shares (hand / stick / object, DESIGN.md section 6), the cost
+parameters: the behaviour shares (hand / stick / object, docs/model.md#measures), the cost
 of an episode in each (episodes per second, both timed in this one run, chunk by chunk
 in turn so that both see the same machine), and a figure of where the ball ends.
 

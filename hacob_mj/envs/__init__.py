@@ -125,7 +125,7 @@ def dmp_world_name(base: str, dmp: str) -> str:
     return base if dmp == DEFAULT_DMP else f"{base}_{dmp}"
 
 
-# every built-in world, in each DMP set (docs/model.md, "Motor commands"); the default set
+# every built-in world, in each DMP set (docs/model.md#motor-commands); the default set
 # keeps the plain name
 for _set in DMP_SETS:
     for _name, _module, _cls, _fixed, _what in (

@@ -1,4 +1,4 @@
-"""The grasp / release / magnet rules of DESIGN.md section 3 on a live MuJoCo simulation.
+"""The grasp / release / magnet rules of docs/model.md#the-world on a live MuJoCo simulation.
 
 One implementation, used by the fast episode runner (``planar_mujoco``) and by the
 dm_control task (``planar_task``). Every decision is made from simulated positions
