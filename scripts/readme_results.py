@@ -36,7 +36,7 @@ def seeds_text(report: dict) -> str:
     total = sum(counts.values())
     lo = min(min(v["seeds"]) for v in conds.values())
     hi = [max(v["seeds"]) for v in conds.values()]
-    span = f"seeds {lo}-{max(hi)}"
+    span = f"seeds {lo}-{max(hi)}" if max(hi) > lo else f"seed {lo}"
     per = min(counts.values()), max(counts.values())
     per_text = f"{per[0]} per condition" if per[0] == per[1] else f"{per[0]}-{per[1]} per condition"
     return f"{span}: {total} trials of 100 000 iterations, {per_text}"
@@ -63,7 +63,8 @@ def block(reports: dict[str, dict]) -> str:
     lines.append("![headline](results/cogsci2016/report/fig_headline.png)")
     lines.append("")
     lines.append("- Reports: [kinematic world](results/cogsci2016/report/report.md)"
-                 + (", [MuJoCo world](results/cogsci2016-mujoco/report/report.md)" if mj else "")
+                 + (", [MuJoCo world](results/cogsci2016-mujoco/report/report.md), the two "
+                    "[side by side](results/compare/compare.md)" if mj else "")
                  + ", [pydmps2014 kinematic world](results/pydmps2014/cogsci2016/report/report.md).")
     for name, report in reports.items():
         if report is None:
