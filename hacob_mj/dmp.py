@@ -113,12 +113,6 @@ class DmpSet:
         goal = np.array([[1.0]] + [[0.0]] * N_BFS)             # unit goal, no forcing
         return integrate(goal, forcing)[:, :, 0]
 
-    def forcing(self, w: np.ndarray, goal: np.ndarray) -> np.ndarray:
-        """The forcing term (50, n, d) of weights w (n, d, B) and goals (n, d), step by step
-        as the formulas write it (the reference the response matrix is tested against)."""
-        f = PHASE[:, None, None] * np.einsum("tb,ndb->tnd", self.psi_norm, w)
-        return f * goal[None] if self.scaled else f
-
 
 DMP_SETS = {s.name: s for s in (
     DmpSet("forestier2017", (0.5, 0.8), "8B^2/c^1.5", False,

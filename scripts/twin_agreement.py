@@ -24,7 +24,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from hacob_mj import envs  # noqa: E402
 from hacob_mj.analysis.behaviour import CATEGORIES, behaviour  # noqa: E402
-from hacob_mj.bench.world import search_episodes  # noqa: E402
+from hacob_mj.bench.world import boxed_episodes, search_episodes  # noqa: E402
 from hacob_mj.envs import planar_spec as P  # noqa: E402
 
 L = P.LAYOUT
@@ -80,9 +80,7 @@ def main(argv=None) -> int:
     twin = twin_of(a.world)
     mj, kin = envs.load(a.world), envs.load(twin)
     stick, obj = search_episodes(kin, 120, 120, seed=2016)
-    rng = np.random.default_rng(3)                  # the boxed set of tests/test_fidelity.py
-    near = np.clip(np.repeat(obj, 60, axis=0) + rng.normal(0, 0.05, (len(obj) * 60, 12)), -1, 1)
-    boxed = near[kin.execute_batch(near)[:, BOX] > 0]
+    boxed = boxed_episodes(kin, obj)                 # the boxed set of tests/test_fidelity.py
     sets = {"grasping": stick, "ball-moving": obj, "ball in a box": boxed,
             "random": np.random.default_rng(a.seed).uniform(-1, 1, (a.episodes, mj.motor_dim))}
     results = {name: compare(mj, kin, M, progress=name == "random") for name, M in sets.items()}

@@ -17,7 +17,7 @@ import pytest
 
 from hacob_mj import envs
 from hacob_mj.analysis.behaviour import HAND, OBJECT, STICK, behaviour
-from hacob_mj.bench.world import search_episodes
+from hacob_mj.bench.world import boxed_episodes, search_episodes
 from hacob_mj.envs import planar_spec as P
 
 LAYOUT = P.LAYOUT
@@ -87,11 +87,7 @@ def test_episodes_that_move_the_ball(worlds, searched):
 def boxed(worlds, searched):
     """Motor parameters whose kinematic episode ends with the ball in a box: small
     perturbations of the ball-moving ones (about 1 in 110 of them)."""
-    kin = worlds[1]
-    rng = np.random.default_rng(3)
-    _, obj = searched
-    M = np.clip(np.repeat(obj, 60, axis=0) + rng.normal(0, 0.05, (len(obj) * 60, 12)), -1, 1)
-    return M[kin.execute_batch(M)[:, BOX] > 0]
+    return boxed_episodes(worlds[1], searched[1])
 
 
 def test_episodes_that_put_the_ball_in_a_box(worlds, boxed):

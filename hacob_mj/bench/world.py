@@ -51,6 +51,16 @@ def search_episodes(kinematic, n_stick: int, n_object: int, seed: int = 2016,
     return stick[:n_stick], obj[rng.permutation(len(obj))[:n_object]]
 
 
+def boxed_episodes(kinematic, obj: np.ndarray, seed: int = 3, copies: int = 60,
+                   sigma: float = 0.05) -> np.ndarray:
+    """Motor parameters whose kinematic episode ends with the ball in a box: Gaussian
+    perturbations (``sigma``, ``copies`` of each) of the ball-moving ``obj``. Deterministic
+    in ``seed``."""
+    rng = np.random.default_rng(seed)
+    M = np.clip(np.repeat(obj, copies, axis=0) + rng.normal(0, sigma, (len(obj) * copies, obj.shape[1])), -1, 1)
+    return M[kinematic.execute_batch(M)[:, kinematic.spec.box_index] > 0]
+
+
 def _best(fn, repeats: int) -> tuple[float, float]:
     """(best wall seconds, CPU seconds of that run) of ``fn()`` over ``repeats`` runs."""
     best = (float("inf"), float("inf"))
