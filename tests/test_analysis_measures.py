@@ -136,7 +136,7 @@ def test_abrupt_change_of_exactly_ten_points_counts():
 
 def test_bad_trial_files_are_named(tmp_path):
     from hacob_mj.analysis.synthetic import synthetic_log
-    from hacob_mj.analysis.trials import load_summaries
+    from hacob_mj.analysis.trial_measures import load_summaries
     log = synthetic_log(np.zeros(300, dtype=int))
     log.meta["env"] = "no-such-world"
     path = log.save(tmp_path / "trial-0.npz")

@@ -147,14 +147,14 @@ def test_a_valid_short_trial_is_called_too_short(tmp_path, capsys):
 
 
 def test_a_measure_that_breaks_on_a_good_trial_is_not_reported_as_a_bad_file(tmp_path, monkeypatch):
-    from hacob_mj.analysis import trials
+    from hacob_mj.analysis import trial_measures
 
     write_suite(tmp_path, ("H-RMB",), seeds=(0,), n=2100)
 
     def broken(*args):
         raise ValueError("a bug in a measure")
 
-    monkeypatch.setattr(trials, "criteria", broken)
+    monkeypatch.setattr(trial_measures, "criteria", broken)
     with pytest.raises(ValueError, match="^a bug in a measure$"):
         analyze(tmp_path, skip_bad=True)
 
@@ -262,7 +262,8 @@ def small_trial(root, seed, label="H-P-AMB", condition="H-P-AMB", **config):
 def test_a_row_is_one_configuration_named_after_what_it_changes(tmp_path):
     from hacob_mj.analysis.report import build_report
     from hacob_mj.analysis.report_md import render_markdown
-    from hacob_mj.analysis.trials import find_inputs, load_summaries
+    from hacob_mj.analysis.trial_measures import load_summaries
+    from hacob_mj.run_folder import find_inputs
     small_trial(tmp_path, 0)
     small_trial(tmp_path, 1, k=5)                        # hacob-mj trial --set k=5: the same label
     small_trial(tmp_path, 2, architecture="flat")
@@ -287,10 +288,11 @@ def test_a_row_is_one_configuration_named_after_what_it_changes(tmp_path):
 
 
 def test_the_report_says_which_inputs_it_read_and_why(tmp_path):
-    from hacob_mj.analysis.reduce import write_summary
+    from hacob_mj.trial_summary import write_summary
     from hacob_mj.analysis.report import build_report
     from hacob_mj.analysis.report_md import render_markdown
-    from hacob_mj.analysis.trials import find_inputs, load_summaries
+    from hacob_mj.analysis.trial_measures import load_summaries
+    from hacob_mj.run_folder import find_inputs
     for seed in (0, 1):
         write_summary(small_trial(tmp_path, seed))     # trial files, their summaries beside them
     report = build_report(load_summaries(find_inputs(tmp_path))[0], tmp_path)

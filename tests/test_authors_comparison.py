@@ -8,7 +8,7 @@ import pytest
 import hacob_mj
 from hacob_mj.analysis import fidelity as F
 from hacob_mj.cli import main as cli
-from hacob_mj.experiment import log as trial_log
+from hacob_mj import trial_log
 
 SHARED = Path(__file__).resolve().parents[2] / "shared" / "reference"
 

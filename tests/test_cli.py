@@ -22,12 +22,12 @@ def test_trial_out_is_checked_before_the_trial_runs(tmp_path, capsys):
 
 
 def test_file_system_errors_are_named_with_their_own_exit_code(tmp_path, monkeypatch, capsys):
-    from hacob_mj.experiment import log
+    from hacob_mj import trial_log
 
     def disk_full(self, path):
         raise OSError(28, "No space left on device", str(path))
 
-    monkeypatch.setattr(log.TrialLog, "save", disk_full)
+    monkeypatch.setattr(trial_log.TrialLog, "save", disk_full)
     out = tmp_path / "t.npz"
     rc = main(["trial", "--env", KIN, "--condition", "H-P-AMB", "--iterations", "3", "--no-progress", "--out", str(out)])
     assert rc == EXIT_OS_ERROR
@@ -86,8 +86,8 @@ def test_trial_refuses_to_replace_a_file_before_running(tmp_path, monkeypatch, c
     assert not (tmp_path / "t.npz").exists()
     monkeypatch.setattr(trial, "run_trial", real)
     assert main([*QUICK, "--out", str(mine), "--overwrite"]) == 0
-    from hacob_mj.experiment import log
-    assert log.load(mine).meta["iterations"] == 200
+    from hacob_mj import trial_log
+    assert trial_log.load(mine).meta["iterations"] == 200
 
 
 def test_render_refuses_to_replace_a_file(tmp_path, capsys):

@@ -7,7 +7,8 @@ import pytest
 from hacob_mj import cli
 from hacob_mj.analysis.report import build_report
 from hacob_mj.analysis.synthetic import synthetic_log, waves_codes
-from hacob_mj.analysis.trials import find_inputs, load_summaries
+from hacob_mj.analysis.trial_measures import load_summaries
+from hacob_mj.run_folder import find_inputs
 
 N = 12_100
 

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from hacob_mj import envs
-from hacob_mj.analysis.trials import load_summaries
-from hacob_mj.experiment import log as trial_log
+from hacob_mj import trial_log
+from hacob_mj.analysis.trial_measures import load_summaries
 from hacob_mj.experiment.suite import run_suite
 from hacob_mj.experiment.suite_file import SuiteError, load_suite
 from hacob_mj.experiment.trial import run_trial

@@ -60,6 +60,33 @@ def test_no_import_cycles():
     assert cycles(graph) == []
 
 
+def reachable(graph: dict[str, set[str]], starts, without=()) -> set[str]:
+    """Every module that ``starts`` import, directly or not, not passing through ``without``."""
+    seen, todo = set(), list(starts)
+    while todo:
+        for w in graph[todo.pop()] - seen - set(without):
+            seen.add(w)
+            todo.append(w)
+    return seen
+
+
+def test_experiment_and_analysis_do_not_import_each_other():
+    """Data flow one way: world -> trial log -> summary -> analysis -> report. The runner
+    writes trial logs and summaries and the analysis reads them, through the modules both
+    import (fileio, run_folder, trial_log, summary_file, trial_summary); so neither package
+    imports the other, and the runner reaches the analysis's per-trial measures only
+    through trial_summary, which makes a summary of them."""
+    graph = module_graph()
+    experiment = {m for m in graph if m.startswith("hacob_mj.experiment")}
+    analysis = {m for m in graph if m.startswith("hacob_mj.analysis")}
+    assert experiment and analysis
+    assert sorted(f"{a} -> {b}" for a in experiment | analysis for b in graph[a]
+                  if {a, b} & experiment and {a, b} & analysis) == []
+    assert reachable(graph, analysis) & experiment == set()
+    assert "hacob_mj.trial_summary" in reachable(graph, experiment)                     # the bridge is seen
+    assert reachable(graph, experiment, without={"hacob_mj.trial_summary"}) & analysis == set()
+
+
 def test_a_cycle_is_found():
     assert cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
 

@@ -3,7 +3,7 @@ import json
 import numpy as np
 import pytest
 
-from hacob_mj.experiment import log as L
+from hacob_mj import trial_log as L
 
 
 def make_log(n=5, k=2):

@@ -8,7 +8,7 @@ import pytest
 
 ray = pytest.importorskip("ray")
 
-from hacob_mj.experiment import log as trial_log  # noqa: E402
+from hacob_mj import trial_log  # noqa: E402
 from hacob_mj.experiment import suite as S  # noqa: E402
 from hacob_mj.experiment.worker import learner_trial  # noqa: E402
 from hacob_mj.experiment.suite_file import load_suite  # noqa: E402

@@ -22,7 +22,7 @@ import pytest  # noqa: E402
 
 from hacob_mj import cli, envs  # noqa: E402
 from hacob_mj.analysis.behaviour import OBJECT, STICK, behaviour  # noqa: E402
-from hacob_mj.experiment.log import TrialLog  # noqa: E402
+from hacob_mj.trial_log import TrialLog  # noqa: E402
 from hacob_mj.render import KEY_STEPS, CameraSpec, backend, filmstrip, frames  # noqa: E402
 from hacob_mj.render.episode import GHOST_DEPTH, EpisodeRenderer, ghost_schedule, record_episode  # noqa: E402
 from hacob_mj.render.filmstrip import GAP, panel_slices  # noqa: E402

@@ -206,7 +206,7 @@ conditions = [{{ name = "H-P-AMB", label = "H-RR-AMB", overrides = {{ model_babb
 
 def test_a_rule_from_outside_runs_in_a_two_worker_suite(tmp_path, monkeypatch, capsys):
     from hacob_mj.cli import main
-    from hacob_mj.experiment import log as trial_log
+    from hacob_mj import trial_log
     (tmp_path / "outside_rules.py").write_text(OUTSIDE)
     monkeypatch.syspath_prepend(str(tmp_path))             # spawned workers get this sys.path
     suite = tmp_path / "rr.toml"

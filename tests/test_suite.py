@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from hacob_mj import THREAD_VARS
-from hacob_mj.analysis.reduce import write_summary
-from hacob_mj.experiment import log as trial_log
+from hacob_mj import trial_log
+from hacob_mj.trial_summary import write_summary
 from hacob_mj.experiment import suite as S
 from hacob_mj.experiment.lock import exclusive_lock
 from hacob_mj.experiment.plan import inspect_trial, plan
@@ -129,14 +129,15 @@ def test_corrupted_and_truncated_files_are_rerun(tmp_path):
 
 
 def test_each_trial_gets_its_summary_and_resume_writes_a_missing_one(tmp_path):
-    from hacob_mj.analysis import summary as sfile
+    from hacob_mj import summary_file as sfile
+    from hacob_mj.run_folder import summary_path, timing_path
     out = tmp_path / "run"
     run(make_suite(), out)
     for rel in files(out):
-        trial, beside = out / rel, sfile.summary_path(out / rel)
+        trial, beside = out / rel, summary_path(out / rel)
         summary = sfile.load(beside)
         assert sfile.identity(summary.meta["trial"]) == sfile.identity(trial_log.load(trial).meta)
-        timing = json.loads(trial_log.timing_path(trial).read_text())
+        timing = json.loads(timing_path(trial).read_text())
         assert summary.meta["timing"] == {k: timing[k] for k in ("wall_time_s", "cpu_time_s", "host")}
         # the worker's summary is the one `summarize` makes of the file
         assert write_summary(trial, dest=tmp_path / "again.npz").read_bytes() == beside.read_bytes()
@@ -146,7 +147,7 @@ def test_each_trial_gets_its_summary_and_resume_writes_a_missing_one(tmp_path):
     again = run(make_suite(), out)
     assert (again.done, again.reused) == (0, 6) and files(out) == trials     # no trial ran again
     for rel in ("A/trial-1.npz", "B/trial-2.npz"):
-        assert sfile.load(sfile.summary_path(out / rel)).meta["trial"]["seed"] == int(rel[-5])
+        assert sfile.load(summary_path(out / rel)).meta["trial"]["seed"] == int(rel[-5])
 
 
 def test_cli_runs_slices_of_seeds(tmp_path, monkeypatch, capsys):

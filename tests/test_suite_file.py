@@ -140,7 +140,7 @@ def test_list_command_shows_worlds_conditions_suites(capsys):
 
 
 def test_seed_slices_parse_and_restrict_the_suite():
-    from hacob_mj.experiment.suite_file import format_seeds, parse_seeds
+    from hacob_mj.seeds import format_seeds, parse_seeds
     assert parse_seeds("10-19") == tuple(range(10, 20)) and parse_seeds(" 0, 5,7-8 ") == (0, 5, 7, 8)
     assert format_seeds((9, 0, 1, 2, 5, 7, 8)) == "0-2, 5, 7-9"
     for text, message in (("", "give seeds as A-B"), ("10-", "'10-' is not a seed"), ("-1", "'-1' is not a seed"),

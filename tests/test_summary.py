@@ -8,11 +8,12 @@ import numpy as np
 import pytest
 
 from hacob_mj import cli
-from hacob_mj.analysis import summary as sfile
-from hacob_mj.analysis.reduce import reduce, write_summary
-from hacob_mj.analysis.summarize import summarize
+from hacob_mj import summary_file as sfile
 from hacob_mj.analysis.synthetic import synthetic_log, waves_codes
-from hacob_mj.analysis.trials import find_inputs, from_summary, load_summaries
+from hacob_mj.analysis.trial_measures import from_summary, load_summaries
+from hacob_mj.run_folder import find_inputs, summary_path
+from hacob_mj.summarize_folder import summarize
+from hacob_mj.trial_summary import summary_of, write_summary
 
 N = 3_100        # 31 bins of 100
 
@@ -35,7 +36,7 @@ def known_log(seed=0):
 
 
 def test_summary_holds_the_known_counts(tmp_path):
-    s = sfile.load(sfile.save(reduce(known_log(), tmp_path / "trial-0.npz"), tmp_path / "trial-0.summary.npz"))
+    s = sfile.load(sfile.save(summary_of(known_log(), tmp_path / "trial-0.npz"), tmp_path / "trial-0.summary.npz"))
     b = s["behaviour"]
     assert b.shape == (31, 3) and b.dtype == np.uint8
     assert b[10].tolist() == [50, 50, 0] and b[20].tolist() == [70, 0, 30] and b[30].tolist() == [50, 50, 0]
@@ -65,7 +66,7 @@ def test_summary_measures_are_the_trials(tmp_path):
     """The report's measures of a summary: those of the trial, recomputed from its counts."""
     codes = waves_codes(12_100, 1500, 5000, seed=3)
     log = synthetic_log(codes, seed=3)
-    t = from_summary(reduce(log, tmp_path / "trial-3.npz"), tmp_path / "trial-3.npz", tmp_path / "trial-3.npz")
+    t = from_summary(summary_of(log, tmp_path / "trial-3.npz"), tmp_path / "trial-3.npz", tmp_path / "trial-3.npz")
     from hacob_mj.analysis import behaviour_curves, late_percentages, overlapping_waves
     centres, pct = behaviour_curves(codes)
     assert np.array_equal(t.centres, centres) and np.allclose(t.pct, pct, atol=1e-12)
@@ -75,12 +76,12 @@ def test_summary_measures_are_the_trials(tmp_path):
 
 
 def test_summary_files_are_checked_and_named(tmp_path):
-    path = sfile.save(reduce(known_log(), tmp_path / "trial-0.npz"), tmp_path / "trial-0.summary.npz")
+    path = sfile.save(summary_of(known_log(), tmp_path / "trial-0.npz"), tmp_path / "trial-0.summary.npz")
     good = path.read_bytes()
     path.write_bytes(good[: len(good) // 2])
     with pytest.raises(ValueError, match=f"{path}: unreadable summary"):
         sfile.load(path)
-    summary = sfile.load(sfile.save(reduce(known_log(), tmp_path / "trial-0.npz"), path))
+    summary = sfile.load(sfile.save(summary_of(known_log(), tmp_path / "trial-0.npz"), path))
     summary.meta["format_version"] = 99
     np.savez(path, **summary.arrays, meta=np.array(json.dumps(summary.meta)))
     with pytest.raises(ValueError, match="format version 99; this package reads version 1"):
@@ -93,7 +94,7 @@ def test_summary_files_are_checked_and_named(tmp_path):
     with pytest.raises(ValueError, match="not a trial summary"):
         sfile.load(trial)
     with pytest.raises(ValueError, match="ends in .npz"):
-        sfile.summary_path(tmp_path / "trial-1.summary.npz")
+        summary_path(tmp_path / "trial-1.summary.npz")
 
 
 def test_a_summary_does_not_count_as_a_trial_file(tmp_path):
@@ -101,7 +102,7 @@ def test_a_summary_does_not_count_as_a_trial_file(tmp_path):
     write_summary(trial)
     alone = tmp_path / "B" / "trial-4.summary.npz"
     alone.parent.mkdir()
-    shutil.copy(sfile.summary_path(trial), alone)
+    shutil.copy(summary_path(trial), alone)
     assert find_inputs(tmp_path) == [trial, alone]
     # two summaries of one trial are one trial given twice
     with pytest.raises(ValueError, match="trial-4.summary.npz: the same trial as .*trial-0.npz"):

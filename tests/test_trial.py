@@ -8,7 +8,8 @@ import hacob_mj
 from hacob_mj import envs
 from hacob_mj.agent.conditions import CONDITIONS, make_condition
 from hacob_mj.cli import main as cli
-from hacob_mj.experiment import log as L
+from hacob_mj import trial_log as L
+from hacob_mj.run_folder import timing_path
 
 KIN = "planar_tools_kinematic"
 
@@ -27,7 +28,7 @@ def test_file_contents_and_no_wall_time_inside(tmp_path):
     assert meta["config"] == make_condition("H-P-AMB").as_dict()
     assert meta["version"] == hacob_mj.__version__ and meta["modules"] == [1, 2, 3, 4, 5, 6]
     assert not any("time" in key for key in meta)
-    timing = json.loads(L.timing_path(path).read_text())
+    timing = json.loads(timing_path(path).read_text())
     assert timing["wall_time_s"] == pytest.approx(trial.wall_time_s)
     # the log replays: what was executed gave what was seen
     world = envs.load(KIN)
@@ -109,8 +110,8 @@ def test_cli_trial(tmp_path, capsys):
     assert rc == 0 and L.is_complete(out)
     meta = L.load(out).meta
     assert meta["config"]["nn_tie_rule"] == "first" and meta["config"]["epsilon"] == 0.2
-    assert L.timing_path(out).exists()
-    from hacob_mj.analysis import summary as sfile
+    assert timing_path(out).exists()
+    from hacob_mj import summary_file as sfile
     assert sfile.load(tmp_path / "runs" / "trial-7.summary.npz").meta["trial"]["seed"] == 7
     rc = cli(["trial", "--env", KIN, "--condition", "H-P-AMB", "--iterations", "3",
               "--out", str(tmp_path / "x.npz"), "--set", "k=zero", "--no-progress"])

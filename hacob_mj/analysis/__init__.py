@@ -1,9 +1,11 @@
 """The paper's measures, the overlapping-waves rule, statistics, figures and the report.
 
-Data flow one way: trial file -> summary (reduce.py takes the measures: behaviour, abrupt
-changes, exploration, tool choices, interests; summary.py is its file) -> statistics and
-figures -> report. Every measure reads the world's layout from its ``WorldSpec``, never
-from hard-coded indices.
+Data flow one way: trial file -> summary -> statistics and figures -> report. A summary is
+made by hacob_mj/trial_summary.py from this package's per-trial measures (behaviour, abrupt
+changes, exploration, tool choices, interests), and its file is hacob_mj/summary_file.py.
+Trial logs, summaries and run folders are read through those modules, trial_log.py and
+run_folder.py, never through ``hacob_mj.experiment``, which writes them. Every measure
+reads the world's layout from its ``WorldSpec``, never from hard-coded indices.
 """
 from .abrupt import abrupt_changes, trial_abrupt_changes
 from .behaviour import CATEGORIES, behaviour, behaviour_curves, late_percentages

@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..experiment.atomic import write_json_atomic
+from ..fileio import write_json_atomic
 from . import waves
 from .waves import fill_hidden, judge, judged_curves
 

@@ -15,8 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..experiment.atomic import (check_folder, check_replaceable, read_json_dict, write_atomic,
-                                 write_json_atomic)
+from ..fileio import check_folder, check_replaceable, read_json_dict, write_atomic, write_json_atomic
+from ..run_folder import REPORT_JSON
 from . import published
 from .stats import fisher, format_p, mann_whitney, stars
 
@@ -25,7 +25,7 @@ def read_report(path: str | os.PathLike) -> dict:
     """A report.json, or the folder holding one."""
     path = Path(path)
     if path.is_dir():
-        path = path / "report.json"
+        path = path / REPORT_JSON
     if not path.is_file():
         raise FileNotFoundError(f"no report at {path} (hacob-mj analyze writes report.json)")
     try:

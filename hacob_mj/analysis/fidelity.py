@@ -23,11 +23,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..experiment.atomic import (check_folder, check_replaceable, read_json_dict, write_atomic,
-                                 write_json_atomic)
+from ..fileio import check_folder, check_replaceable, read_json_dict, write_atomic, write_json_atomic
 from ..reference.authors import load_reference
 from .behaviour import BIN, CATEGORIES
-from .trials import by_configuration, find_inputs, load_summaries
+from ..run_folder import TRIAL_GLOB, find_inputs
+from .trial_measures import by_configuration, load_summaries
 
 BEHAVIOUR_WINDOWS = ((1000, 3000), (3000, 5000), (5000, 10000), (30000, 50000), (80000, 100000))
 INTEREST_WINDOWS = ((5000, 10000), (15000, 20000), (40000, 50000), (80000, 100000))
@@ -61,13 +61,13 @@ class LabelTrials:
 
 def collect(run_dir: str | os.PathLike) -> dict[str, LabelTrials]:
     """Every trial under ``run_dir`` (trial files or their summaries, read as the report
-    reads them: ``trials.load_summaries``), grouped by configuration and named as the
-    report names its rows (``trials.by_configuration``: ``H-P-AMB+nn_tie_rule=random``);
+    reads them: ``trial_measures.load_summaries``), grouped by configuration and named as the
+    report names its rows (``trial_measures.by_configuration``: ``H-P-AMB+nn_tie_rule=random``);
     trials of one configuration must share a world and a length (an error names the odd
     one)."""
     files = find_inputs(run_dir)
     if not files:
-        raise ValueError(f"no trial-*.npz files or summaries under {run_dir}")
+        raise ValueError(f"no {TRIAL_GLOB} files or summaries under {run_dir}")
     out: dict[str, LabelTrials] = {}
     for s in by_configuration(load_summaries(files)[0])[0]:
         meta = s.meta["trial"]

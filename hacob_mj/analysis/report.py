@@ -9,8 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..experiment.atomic import (check_folder, check_replaceable, read_json_dict, write_atomic,
-                                 write_json_atomic)
+from ..fileio import check_folder, check_replaceable, read_json_dict, write_atomic, write_json_atomic
 from ..reference.authors import load_reference
 from . import figures, findings, published
 from .behaviour import CATEGORIES
@@ -18,7 +17,8 @@ from .calibration import expected_bias, load_bias
 from .published import PAPER_ITERATIONS, PAPER_ORDER, PUBLISHED_TRIALS, TABLE1
 from .report_md import render_markdown
 from .stats import binomial_ci, median_ci, pairwise
-from .trials import PATTERN, TrialSummary, by_configuration, check_comparable, find_inputs, load_summaries
+from ..run_folder import MANIFEST, REPORT_JSON, REPORT_MD, TRIAL_GLOB, find_inputs
+from .trial_measures import TrialSummary, by_configuration, check_comparable, load_summaries
 
 WAVES_RULE = (
     "Each curve is read as its median over consecutive 2000-iteration windows, then as the running "
@@ -33,8 +33,7 @@ ABRUPT = "abrupt_changes"
 CI_LEVEL = 0.95
 # every file a report may write; an existing one is replaced only where an earlier report
 # there lists it as its own (``owned``), or with --overwrite
-REPORT_FILES = ("report.md", "report.json", *figures.FIGURE_FILES)
-MANIFEST = "manifest.json"       # a run's (experiment/manifest.py), which says what it planned
+REPORT_FILES = (REPORT_MD, REPORT_JSON, *figures.FIGURE_FILES)
 
 
 def order(names) -> list[str]:
@@ -164,16 +163,17 @@ def build_report(summaries: list[TrialSummary], run_dir: Path) -> dict:
 def owned(out: Path) -> set[str]:
     """The files of an earlier report in ``out``: its report.json, report.md and the
     figures its report.json lists (what regenerating the report replaces freely)."""
-    old = read_json_dict(out / "report.json")
+    old = read_json_dict(out / REPORT_JSON)
     if old is None or not {"conditions", "world", "waves_rule"} <= set(old):
         return set()
     made = old.get("figures") if isinstance(old.get("figures"), dict) else {}
-    return {"report.md", "report.json", *(f for fs in made.values() if isinstance(fs, list) for f in fs)}
+    return {REPORT_MD, REPORT_JSON, *(f for fs in made.values() if isinstance(fs, list) for f in fs)}
 
 
 def planned_missing(run_dir: Path, read: list[TrialSummary]) -> list[dict]:
-    """The trials that a run's manifest under ``run_dir`` planned and that are not among
-    those read: an interrupted run, or failed trials. [] where there is no manifest."""
+    """The trials that a run's manifest (experiment/manifest.py) under ``run_dir`` planned
+    and that are not among those read: an interrupted run, or failed trials. [] where there
+    is no manifest."""
     have = {t.path.resolve() for t in read}
     missing = []
     for manifest in sorted(run_dir.rglob(MANIFEST)):
@@ -224,7 +224,7 @@ def analyze(run_dir: str | os.PathLike, out: str | os.PathLike | None = None,
     check_replaceable(target, REPORT_FILES, owned(target), "the report's folder", overwrite)
     files = find_inputs(run_dir) if files is None else [Path(f) for f in files]
     if not files:
-        raise ValueError(f"no trial files ({PATTERN}) or summaries under {run_dir}")
+        raise ValueError(f"no trial files ({TRIAL_GLOB}) or summaries under {run_dir}")
     sens_trials = None
     if sensitivity is not None:
         from .sensitivity import load as load_sensitivity
@@ -249,7 +249,7 @@ def analyze(run_dir: str | os.PathLike, out: str | os.PathLike | None = None,
                         "not comparable with Table 1 on shorter trials.")
     report["figures"] = made
     report["notes"] = notes
-    write_json_atomic(out / "report.json", report)
+    write_json_atomic(out / REPORT_JSON, report)
     text = render_markdown(report).encode()
-    write_atomic(out / "report.md", lambda fh: fh.write(text))
+    write_atomic(out / REPORT_MD, lambda fh: fh.write(text))
     return report

@@ -3,6 +3,7 @@ late behaviours, each beside the paper's, then every test, the sensitivity suite
 waves rule and the figures."""
 from __future__ import annotations
 
+from ..seeds import format_seeds
 from . import published
 from .stats import format_p
 
@@ -192,7 +193,6 @@ def _rows(report: dict) -> list[str]:
              "X with those fields changed from its defaults; trials of different configurations are never "
              "pooled, whatever their labels.", "",
              "| row | condition | changes | labels | trials | seeds |", "| --- | --- | --- | --- | ---: | --- |"]
-    from ..experiment.suite_file import format_seeds
     for name, c in report["conditions"].items():
         changes = ", ".join(f"{k}={v}" for k, v in c.get("changes", {}).items()) or "none"
         lines.append(f"| {name} | {c['condition']} | {changes} | {', '.join(c.get('labels', []))} "

@@ -22,7 +22,8 @@ import numpy as np
 from ..agent.conditions import CONDITIONS
 from .published import PAPER_ORDER
 from .stats import binomial_ci, fisher, format_p, mann_whitney
-from .trials import TrialSummary, find_inputs, load_summaries
+from ..run_folder import find_inputs
+from .trial_measures import TrialSummary, load_summaries
 
 BASELINE = "baseline"
 

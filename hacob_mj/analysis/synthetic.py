@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import envs
-from ..experiment.log import TrialLog
+from ..trial_log import TrialLog
 from .behaviour import _moved
 
 SHIFT = 0.1

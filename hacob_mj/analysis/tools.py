@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..envs.spec import WorldSpec
-from ..experiment.log import TrialLog
+from ..trial_log import TrialLog
 
 
 def tool_choice_map(log: TrialLog, spec: WorldSpec) -> dict:

@@ -30,8 +30,10 @@ def add_parser(sub) -> None:
 
 
 def main(args) -> int:
-    from ..analysis.report import analyze
     from pathlib import Path
+
+    from ..analysis.report import analyze
+    from ..run_folder import REPORT_JSON, REPORT_MD
 
     if args.out and Path(args.out).exists() and not Path(args.out).is_dir():
         raise ValueError(f"--out {args.out} is a file; the report goes into a folder")
@@ -48,7 +50,7 @@ def main(args) -> int:
         print(f"{f['finding']}: {f['verdict']}")
     for bad in report.get("skipped", []):
         print(f"skipped: {bad}")
-    print(f"wrote {out / 'report.md'}, {out / 'report.json'} and "
+    print(f"wrote {out / REPORT_MD}, {out / REPORT_JSON} and "
           f"{sum(len(v) for v in report['figures'].values())} figure files")
     missing = report.get("missing", [])
     if missing:

@@ -51,7 +51,7 @@ def main(args) -> int:
         print(f"== {name} ==")
         results[name] = _load(name).run(args)
     if args.json:
-        from ..experiment.atomic import write_json_atomic
+        from ..fileio import write_json_atomic
         write_json_atomic(args.json, results)
     return 0
 
@@ -73,7 +73,7 @@ def check_arguments(args, sections) -> None:
         if not ok:
             raise ValueError(f"--learner-sizes must be positive integers separated by commas; got {sizes!r}")
     if args.json:
-        from ..experiment.atomic import check_new_files, check_writable
+        from ..fileio import check_new_files, check_writable
         check_writable(args.json, "--json")
         check_new_files([args.json], "--json", overwrite=args.overwrite)
     if "trial" in sections and getattr(args, "trial_iterations", None) is not None:

@@ -77,7 +77,7 @@ def _read_input(args):
         if not np.isfinite(m).all():
             raise ValueError(f"--motor values must be finite (the world refuses NaN and inf); got {args.motor}")
         return m
-    from ..experiment import log as trial_log
+    from .. import trial_log
 
     if args.iteration is None and args.event is None:
         raise ValueError("--trial needs --iteration K or --event EVENT")
@@ -121,7 +121,7 @@ def main(args) -> int:
         raise ValueError("--steps and --ghosts are for a .png filmstrip; a video shows every step")
     if out.suffix.lower() == ".mp4" and (args.width % 2 or args.height % 2):
         raise ValueError(f"an .mp4 (H.264) needs an even width and height; got {args.width}x{args.height}")
-    from ..experiment.atomic import check_new_files, check_writable
+    from ..fileio import check_new_files, check_writable
     check_writable(out, "--out")
     check_new_files([out], "--out", overwrite=args.overwrite)
     source = _read_input(args)

@@ -45,14 +45,16 @@ def _report(out: Path, files: list[Path], overwrite: bool) -> int:
     except (ValueError, KeyError, FileNotFoundError) as err:
         print(f"report: error: {err}", file=sys.stderr)
         return 1
-    print(f"report: {out / 'report.md'}")
+    from ..run_folder import REPORT_MD
+    print(f"report: {out / REPORT_MD}")
     return 0
 
 
 def main(args) -> int:
     from ..experiment.pool import available_cores
     from ..experiment.suite import run_suite
-    from ..experiment.suite_file import format_seeds, load_suite, parse_seeds
+    from ..experiment.suite_file import load_suite
+    from ..seeds import format_seeds, parse_seeds
 
     if args.address and args.executor != "ray":
         raise ValueError("--address is for --executor ray")
@@ -67,7 +69,7 @@ def main(args) -> int:
     out = Path(args.out) if args.out else Path("runs") / suite.name
     if not args.no_report:        # the report comes last: its folder is checked first
         from ..analysis.report import REPORT_FILES, owned
-        from ..experiment.atomic import check_folder, check_replaceable
+        from ..fileio import check_folder, check_replaceable
         check_folder(out, "--out")
         check_replaceable(out, REPORT_FILES, owned(out), "--out (the report)", args.overwrite)
     workers = args.workers

@@ -19,7 +19,7 @@ def add_parser(sub) -> None:
 def main(args) -> int:
     from pathlib import Path
 
-    from ..analysis.summarize import summarize
+    from ..summarize_folder import summarize
     result = summarize(args.run_dir, args.out, overwrite=args.overwrite, progress=not args.no_progress)
     print(f"{len(result.written)} summaries written from trial files, {len(result.copied)} copied, "
           f"{len(result.kept)} already up to date, in {Path(args.out or args.run_dir)}")

@@ -45,13 +45,12 @@ def add_parser(sub) -> None:
 def main(args) -> int:
     from .. import envs
     from ..agent.conditions import make_condition
-    from ..analysis.reduce import write_summary
     from ..experiment.memory import check_trial_memory
-    from ..analysis.summary import summary_path
-    from ..experiment.atomic import check_new_files, check_writable
-    from ..experiment.log import timing_path
     from ..experiment.suite_file import positive_int
     from ..experiment.trial import run_trial
+    from ..fileio import check_new_files, check_writable
+    from ..run_folder import summary_path, timing_path
+    from ..trial_summary import write_summary
     positive_int(args.iterations, "--iterations")      # as a suite's: a trial learns something
     check_writable(args.out, "--out")        # before the trial, not after it
     summary = summary_path(args.out)         # ValueError unless a .npz name

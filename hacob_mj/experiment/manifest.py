@@ -1,13 +1,14 @@
 """Following a run: the manifest file and the progress bar, kept up to date from the
 executor's events (started, progress, finished).
 
-The manifest ``DIR/manifest.json`` (``hacob_mj_version``, ``suite``, ``source``,
-``world``, ``iterations``, ``seeds``, ``conditions``, ``executor``, ``workers``,
-``started_at``, ``updated_at``, ``finished``: every trial attempted; ``counts`` by status;
-``trials``: per trial ``file``, ``label``, ``condition``, ``seed``, ``status`` (pending,
-running, done, failed), ``reused`` (complete from an earlier run), ``wall_time_s``,
-``cpu_time_s``, ``host``, ``error`` and ``traceback``) is for people and tools that follow
-a run; it is rewritten atomically as trials finish. Resume never reads it (plan.py).
+The manifest ``DIR/manifest.json`` (``run_folder.MANIFEST``; ``hacob_mj_version``,
+``suite``, ``source``, ``world``, ``iterations``, ``seeds``, ``conditions``, ``executor``,
+``workers``, ``started_at``, ``updated_at``, ``finished``: every trial attempted;
+``counts`` by status; ``trials``: per trial ``file``, ``label``, ``condition``, ``seed``,
+``status`` (pending, running, done, failed), ``reused`` (complete from an earlier run),
+``wall_time_s``, ``cpu_time_s``, ``host``, ``error`` and ``traceback``) is for people and
+tools that follow a run; it is rewritten atomically as trials finish. Resume never reads
+it (plan.py).
 """
 from __future__ import annotations
 
@@ -19,12 +20,10 @@ from pathlib import Path
 from typing import Callable
 
 from ..version import __version__
-from . import log as trial_log
-from .atomic import write_json_atomic
+from ..fileio import write_json_atomic
+from ..run_folder import MANIFEST, timing_path
 from .plan import TrialTask
 from .suite_file import Suite
-
-MANIFEST = "manifest.json"
 
 
 def _now() -> str:
@@ -46,7 +45,7 @@ class Tracker:
                      "seed": task.seed, "status": "done" if state == "done" else "pending"}
             if state == "done":
                 entry["reused"] = True
-                timing = trial_log.timing_path(out_dir / task.relpath)
+                timing = timing_path(out_dir / task.relpath)
                 with contextlib.suppress(OSError, ValueError, KeyError, TypeError):
                     recorded = json.loads(timing.read_text())
                     entry.update({k: recorded[k] for k in ("wall_time_s", "cpu_time_s", "host")

@@ -2,14 +2,14 @@
 output folder already holds.
 
 Resume relies only on the trial files, never on the manifest: a trial is done when its
-file is complete (``log.load`` reads it), its meta says it is the planned trial (world,
-condition, label, seed, iterations, configuration) and its summary beside it is the
-summary of that trial (``analysis.summary``). A planned trial whose summary is missing or
-stale (a run killed between the two files, or trials run before summaries existed) is
-'unsummarised': its summary is written from the file, the trial is not run again. A
+file is complete (``trial_log.load`` reads it), its meta says it is the planned trial
+(world, condition, label, seed, iterations, configuration) and its summary beside it is
+the summary of that trial (``summary_file.up_to_date``). A planned trial whose summary is
+missing or stale (a run killed between the two files, or trials run before summaries
+existed) is 'unsummarised': its summary is written from the file, the trial is not run again. A
 complete file of a *different* plan (say, other iterations) is a 'conflict', for the
 caller to refuse or overwrite. Files are only ever written whole (temp + rename, see
-atomic.py), so a killed run leaves complete trials or no file, plus temporaries that
+fileio.py), so a killed run leaves complete trials or no file, plus temporaries that
 ``clean_stale_temporaries`` removes.
 """
 from __future__ import annotations
@@ -19,7 +19,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
-from . import log as trial_log
+from .. import trial_log
+from ..fileio import TEMPORARY_GLOB
+from ..run_folder import summary_path, trial_relpath
+from ..summary_file import up_to_date
 from .suite_file import Suite
 
 
@@ -37,7 +40,7 @@ class TrialTask:
 
     @property
     def relpath(self) -> str:
-        return f"{self.label}/trial-{self.seed}.npz"
+        return trial_relpath(self.label, self.seed)
 
 
 def planned_config(condition: str, overrides: dict) -> dict:
@@ -82,20 +85,18 @@ def inspect_trial(task: TrialTask, out_dir: Path) -> tuple[str, str]:
         have = meta.get(key, meta.get("condition")) if key == "label" else meta.get(key)
         if _canonical(have) != _canonical(want):
             return "conflict", f"{path}: its {key} is {_canonical(have)[:200]}, planned {_canonical(want)[:200]}"
-    from ..analysis.reduce import up_to_date
-    from ..analysis.summary import summary_path
     if not up_to_date(summary_path(path), meta):
         return "unsummarised", f"{summary_path(path)}: missing, unreadable or not the summary of {path.name}"
     return "done", ""
 
 
 def clean_stale_temporaries(out_dir: Path, labels) -> list[Path]:
-    """Remove the temporary files (``.<name>.*.tmp``, see atomic.py) that a killed run left."""
+    """Remove the temporary files (``.<name>.*.tmp``, see fileio.py) that a killed run left."""
     removed = []
     for folder in [out_dir, *(out_dir / label for label in labels)]:
         if not folder.is_dir():
             continue
-        for tmp in folder.glob(".*.tmp"):
+        for tmp in folder.glob(TEMPORARY_GLOB):
             if tmp.is_file():
                 tmp.unlink()
                 removed.append(tmp)

@@ -1,10 +1,7 @@
 """Running a suite: plan its (condition, seed) trials, skip those already done, run the
 rest in parallel, keep a manifest.
 
-Layout of a run folder ``DIR``: ``DIR/<label>/trial-<seed>.npz`` (the trial log, a pure
-function of its inputs), ``DIR/<label>/trial-<seed>.timing.json`` (wall time, host),
-``DIR/<label>/trial-<seed>.summary.npz`` (what the report needs, tens of kB:
-analysis/summary.py) and ``DIR/manifest.json`` (manifest.py).
+The files a run writes into its folder, and their names: run_folder.py.
 
 The pieces, one job each: ``plan`` (the trials, and which are done: resume relies on the
 files only), ``lock`` (one run per folder), ``worker`` (what runs one trial and writes its
@@ -22,7 +19,7 @@ from pathlib import Path
 from typing import Callable
 
 from .. import envs
-from .atomic import check_folder
+from ..fileio import check_folder
 from .lock import exclusive_lock
 from .manifest import Tracker
 from .plan import TrialTask, clean_stale_temporaries, inspect_trial, plan, planned_config
@@ -38,7 +35,7 @@ def _summarise(tasks, states, out_dir: Path, progress: bool, echo) -> None:
     todo = [t for t in tasks if states[t.relpath][0] == "unsummarised"]
     if not todo:
         return
-    from ..analysis.reduce import write_summary
+    from ..trial_summary import write_summary    # lazily, as worker.py
     echo(f"{len(todo)} complete trial(s) without their summary: writing the summaries from the trial files")
     bar = None
     if progress:

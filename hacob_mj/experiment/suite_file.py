@@ -27,7 +27,6 @@ from __future__ import annotations
 import math
 import re
 import tomllib
-from collections import Counter
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Callable
@@ -35,8 +34,8 @@ from typing import Any, Callable
 from .. import envs
 from ..imports import is_reference
 from ..paths import tasks_dir
+from ..seeds import format_seeds
 
-MAX_SEEDS = 100_000      # in one --seeds range (a typo like 0-1000000000 would fill memory)
 TOP_KEYS = ("description", "world", "iterations", "trials", "conditions")
 CONDITION_KEYS = ("name", "label", "overrides")
 LABEL_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._+=-]*$")
@@ -83,7 +82,7 @@ class Suite:
         return replace(self, iterations=positive_int(n, "--iterations"))
 
     def with_seeds(self, seeds) -> "Suite":
-        """The suite restricted to a slice of its seeds (``parse_seeds``), in the suite's
+        """The suite restricted to a slice of its seeds (``seeds.parse_seeds``), in the suite's
         order; a seed the suite does not plan is an error."""
         seeds = tuple(seeds)
         outside = sorted(set(seeds) - set(self.seeds))
@@ -92,43 +91,6 @@ class Suite:
                              f"{format_seeds(self.seeds)}; --trials N plans seeds 0..N-1)")
         chosen = set(seeds)
         return replace(self, seeds=tuple(s for s in self.seeds if s in chosen))
-
-
-def parse_seeds(text: str) -> tuple[int, ...]:
-    """Seeds written as ``10-19``, ``0,5,7`` or ``0-9,20-29`` (ranges inclusive)."""
-    if not isinstance(text, str) or not text.strip():
-        raise ValueError("--seeds: give seeds as A-B or a comma-separated list, e.g. 10-19 or 0,5,7")
-    seeds: list[int] = []
-    for item in text.split(","):
-        item = item.strip()
-        match = re.fullmatch(r"(\d+)(?:\s*-\s*(\d+))?", item)
-        if not match:
-            raise ValueError(f"--seeds: {item!r} is not a seed or a range A-B of non-negative integers "
-                             f"(in {text!r})")
-        first = int(match.group(1))
-        last = int(match.group(2)) if match.group(2) is not None else first
-        if last < first:
-            raise ValueError(f"--seeds: the range {item!r} runs backwards (write {last}-{first})")
-        if last - first >= MAX_SEEDS:
-            raise ValueError(f"--seeds: the range {item!r} holds more than {MAX_SEEDS} seeds")
-        seeds.extend(range(first, last + 1))
-    repeated = sorted(s for s, k in Counter(seeds).items() if k > 1)
-    if repeated:
-        raise ValueError(f"--seeds: seed(s) {format_seeds(repeated)} given twice in {text!r}")
-    return tuple(seeds)
-
-
-def format_seeds(seeds) -> str:
-    """Seeds as ranges: (0, 1, 2, 5) -> '0-2, 5'."""
-    seeds = sorted(set(int(s) for s in seeds))
-    parts, start = [], None
-    for i, s in enumerate(seeds):
-        if start is None:
-            start = s
-        if i + 1 == len(seeds) or seeds[i + 1] != s + 1:
-            parts.append(str(start) if start == s else f"{start}-{s}")
-            start = None
-    return ", ".join(parts)
 
 
 def positive_int(value, what: str) -> int:

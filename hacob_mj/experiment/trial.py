@@ -17,7 +17,7 @@ import numpy as np
 from ..version import __version__
 from ..agent.architecture import Learner
 from ..agent.conditions import Condition, make_condition, with_overrides
-from .log import TrialLog, save_timing
+from ..trial_log import TrialLog, save_timing
 
 PROGRESS_EVERY = 100     # on_progress is called every this many episodes, and at the end
 

@@ -17,8 +17,8 @@ import traceback
 from pathlib import Path
 from typing import Callable
 
+from .. import trial_log
 from ..imports import resolve
-from . import log as trial_log
 from .plan import TrialTask
 
 #: the trial function the executors call. Signature: ``fn(task, on_progress) -> trial``,
@@ -86,7 +86,8 @@ def execute(task: TrialTask, out_dir: str | os.PathLike, trial_ref: str,
         getattr(trial, "log", trial).save(path)
         trial_log.save_timing(path, wall, cpu_time_s=cpu, host=socket.gethostname(),
                               episodes=task.episodes)
-        from ..analysis.reduce import write_summary    # last: a trial is complete with its summary
+        # last: a trial is complete with its summary (imported here: it loads scipy)
+        from ..trial_summary import write_summary
         write_summary(path)
         return {"status": "done", "wall_time_s": wall, "cpu_time_s": cpu, "host": socket.gethostname()}
     except Exception as err:  # noqa: BLE001 - reported, the suite goes on

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..experiment.atomic import write_atomic
+from ..fileio import write_atomic
 
 VIDEO_SUFFIXES = (".gif", ".mp4")
 IMAGE_SUFFIXES = (".png",)

@@ -1,5 +1,6 @@
-"""``summarize(run_dir, out)``: the summaries of every trial file under a folder, written
-beside them or into another folder with the same layout (``results/<study>/summaries``).
+"""``summarize(run_dir, out)`` (``hacob-mj summarize``): the summaries of every trial file
+under a folder, written beside them or into another folder with the same layout
+(``results/<study>/summaries``).
 
 Idempotent: a summary already there for the same trial is left as it is; one beside its
 trial file is copied rather than recomputed. Everything is checked before anything is
@@ -16,11 +17,11 @@ import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..experiment import log as trial_log
-from ..experiment.atomic import write_atomic
-from . import summary as sfile
-from .reduce import write_summary
-from .trials import find_inputs
+from . import summary_file as sfile
+from . import trial_log
+from .fileio import open_npz, write_atomic
+from .run_folder import TRIAL_GLOB, find_inputs, is_summary, summary_path
+from .trial_summary import write_summary
 
 
 @dataclass
@@ -43,7 +44,7 @@ def _same_trial_other_version(path: Path, want: str) -> bool:
     """Whether ``path`` is a summary of the trial ``want`` that this version does not read
     (another format version): rewriting it from the trial file loses nothing."""
     try:
-        with trial_log.open_npz(path, "trial summary") as data:
+        with open_npz(path, "trial summary") as data:
             meta = json.loads(str(data["meta"])) if "meta" in data.files else None
     except (ValueError, OSError, zipfile.BadZipFile, EOFError, KeyError):
         return False
@@ -59,12 +60,12 @@ def summarize(run_dir: str | os.PathLike, out: str | os.PathLike | None = None, 
         raise ValueError(f"--out {out} is a file; summaries go into a folder")
     inputs = find_inputs(run_dir)      # FileNotFoundError naming a missing run_dir
     if not inputs:
-        raise ValueError(f"no trial files (trial-*.npz) or summaries under {run_dir}")
+        raise ValueError(f"no trial files ({TRIAL_GLOB}) or summaries under {run_dir}")
     result = SummarizeOutcome()
     plan, conflicts = [], []
     for path in inputs:
         rel = path.relative_to(run_dir)
-        if sfile.is_summary(path):
+        if is_summary(path):
             dest, source = out / rel, path            # copied as it is
             if dest.resolve() == path.resolve():
                 continue                              # a summary in its own folder: nothing to do
@@ -73,13 +74,13 @@ def summarize(run_dir: str | os.PathLike, out: str | os.PathLike | None = None, 
                 result.bad.append(f"{path}: unreadable summary, or of another format version")
                 continue
         else:
-            dest = out / sfile.summary_path(rel)
+            dest = out / summary_path(rel)
             try:
                 want = sfile.identity(trial_log.read_meta(path))
             except ValueError as err:
                 result.bad.append(str(err))
                 continue
-            beside = sfile.summary_path(path)         # copied if it is this trial's, else reduced
+            beside = summary_path(path)         # copied if it is this trial's, else reduced
             source = beside if beside != dest and _identity(beside) == want else None
         have = _identity(dest) if dest.exists() else None
         if have == want and have is not None:

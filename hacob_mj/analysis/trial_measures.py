@@ -1,32 +1,32 @@
-"""Finding the trials under a folder, as trial files or their summaries, and reading each
-as a ``TrialSummary``: the measures the report and the figures use.
+"""The trials under a folder, as trial files or their summaries, each read as a
+``TrialSummary``: the measures the report, the figures and the comparisons use, and the
+report's rows (``by_configuration``).
 
-Every trial goes through its compact summary (summary.py): a trial file is reduced to one
-(reduce.py), a summary file is read as it is. The report therefore sees the same values
-from trial files, from summaries alone, or from a mix. A trial file whose summary lies
-beside it is not read when the summary is of that trial (same identity: world, condition,
-label, seed, iterations, configuration, version), only its meta is.
+Every trial goes through its compact summary (summary_file.py): a trial file is made into
+one (trial_summary.py), a summary file is read as it is. The report therefore sees the same
+values from trial files, from summaries alone, or from a mix. A trial file whose summary
+lies beside it is not read when the summary is of that trial (same identity: world,
+condition, label, seed, iterations, configuration, version), only its meta is.
 """
 from __future__ import annotations
 
 import json
-import os
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
-from ..experiment import log as trial_log
-from . import summary as sfile
-from .reduce import UnusableTrial, check_length, read_timing, reduce
-from .waves import criteria
+from .. import summary_file as sfile
+from .. import trial_log
+from ..run_folder import is_summary, summary_path, trial_path
+from ..trial_summary import UnusableTrial, check_length, summary_of
 from .abrupt import trial_abrupt_changes
+from .waves import criteria
 
-PATTERN = "trial-*.npz"
 BOX, BOX_AUTHORS = "box", "box_authors"
 
-__all__ = ["PATTERN", "TrialSummary", "UnusableTrial", "by_configuration", "check_comparable", "config_changes",
-           "find_inputs", "find_trial_files", "from_summary", "load_summaries", "row_name"]
+__all__ = ["TrialSummary", "UnusableTrial", "by_configuration", "check_comparable", "config_changes",
+           "from_summary", "load_summaries", "row_name"]
 
 
 @dataclass
@@ -96,31 +96,12 @@ def from_summary(summary: sfile.Summary, path: Path, source: Path) -> TrialSumma
     )
 
 
-def find_trial_files(run_dir: str | os.PathLike) -> list[Path]:
-    """Every trial file ``trial-*.npz`` under ``run_dir``, recursively, in a stable order
-    (summaries, timing sidecars and manifests are not matched)."""
-    run_dir = Path(run_dir)
-    if not run_dir.is_dir():
-        raise FileNotFoundError(f"run directory {run_dir} does not exist or is not a directory")
-    return sorted(p for p in run_dir.rglob(PATTERN) if p.is_file() and not sfile.is_summary(p))
-
-
-def find_inputs(run_dir: str | os.PathLike) -> list[Path]:
-    """Every trial under ``run_dir``: its trial file, or its summary where the trial file
-    is absent (a folder of committed summaries)."""
-    trials = find_trial_files(run_dir)
-    have = set(trials)
-    alone = [p for p in Path(run_dir).rglob("trial-*" + sfile.SUFFIX)
-             if p.is_file() and sfile.trial_path(p) not in have]
-    return sorted(trials + alone)
-
-
 def _read(path: Path) -> tuple[sfile.Summary | trial_log.TrialLog, Path, Path]:
-    """(the summary, or the trial log to reduce; the trial path; the file read) of one
+    """(the summary, or the trial log to summarise; the trial path; the file read) of one
     input. ValueError: unreadable or incomplete."""
-    if sfile.is_summary(path):
-        return sfile.load(path), sfile.trial_path(path), path
-    beside = sfile.summary_path(path)
+    if is_summary(path):
+        return sfile.load(path), trial_path(path), path
+    beside = summary_path(path)
     if beside.is_file():
         meta = trial_log.read_meta(path)
         try:
@@ -152,7 +133,7 @@ def load_summaries(files: list[Path], skip_bad: bool = False) -> tuple[list[Tria
             continue
         try:                                # any other error of a measure is a bug: raised
             if isinstance(summary, trial_log.TrialLog):
-                summary = reduce(summary, trial, timing=read_timing(trial))
+                summary = summary_of(summary, trial, timing=trial_log.read_timing(trial))
             t = from_summary(summary, trial, source)
         except UnusableTrial as err:
             bad.append(str(err))

@@ -1,8 +1,11 @@
-"""Atomic file writes: a temporary file in the target's folder, fsync, then rename.
+"""Generic file IO, for every writer and reader of the package: atomic writes (a temporary
+file in the target's folder, fsync, then rename), reads that never unpickle, and the checks
+the commands make before any long work.
 
-A reader (or a resumed run) sees either the old file or the whole new one, never a part.
-The checks the commands make before any long work live here too: that an output can be
-written where it was asked for, and that it replaces nothing a user owns.
+Atomic, so that a reader (or a resumed run) sees either the old file or the whole new one,
+never a part; a killed writer leaves only a temporary (``TEMPORARY_GLOB``). The checks say
+whether an output can be written where it was asked for, and that it replaces nothing a
+user owns. A leaf: it knows no file format and no folder layout.
 """
 from __future__ import annotations
 
@@ -12,6 +15,9 @@ import tempfile
 from pathlib import Path
 from typing import Callable, IO
 
+import numpy as np
+
+TEMPORARY_GLOB = ".*.tmp"   # what write_atomic leaves if killed: .<name>.<random>.tmp
 
 def _umask() -> int:
     mask = os.umask(0)
@@ -112,3 +118,18 @@ def read_json_dict(path: str | os.PathLike) -> dict | None:
 def write_json_atomic(path: str | os.PathLike, obj) -> Path:
     data = (json.dumps(obj, indent=2, sort_keys=True) + "\n").encode()
     return write_atomic(path, lambda fh: fh.write(data))
+
+
+def open_npz(path: Path, what: str = "trial file"):
+    """``np.load`` of an .npz archive without pickle; ValueError naming the file for
+    anything else (numpy's own messages name none, and suggest unpickling)."""
+    try:
+        data = np.load(path, allow_pickle=False)
+    except ValueError as err:
+        if "pickle" not in str(err):
+            raise ValueError(f"{path}: not a {what} ({err})") from err
+        raise ValueError(f"{path}: not a {what}: not an .npz archive (numpy could only try to read it "
+                         "as a pickle, which hacob-mj never does)") from err
+    if not isinstance(data, np.lib.npyio.NpzFile):
+        raise ValueError(f"{path}: not a {what}: a single .npy array, not an .npz archive")
+    return data
