@@ -79,16 +79,9 @@ _CENTRE_ROWS = BOX_CENTRES.tolist()
 
 
 def _box_outcome_one(x: float, y: float) -> tuple[np.ndarray, np.ndarray]:
-    global _LAST_ONE
-    last = _LAST_ONE                  # one read: threads may replace it
-    if last[0] != (x, y):             # most episodes leave the ball where the last one did
-        box = next((i + 1 for i, (x0, y0, x1, y1) in enumerate(_BOX_ROWS) if x0 <= x <= x1 and y0 <= y <= y1), 0)
-        dist = min(math.sqrt((x - cx) * (x - cx) + (y - cy) * (y - cy)) for cx, cy in _CENTRE_ROWS)
-        last = _LAST_ONE = ((x, y), (float(box), min(DIST_CLIP, dist)))
-    return np.array([last[1][0]]), np.array([last[1][1]])
-
-
-_LAST_ONE = ((None, None), (0.0, 0.0))   # the last (x, y) and its (box, distance)
+    box = next((i + 1 for i, (x0, y0, x1, y1) in enumerate(_BOX_ROWS) if x0 <= x <= x1 and y0 <= y <= y1), 0)
+    dist = min(math.sqrt((x - cx) * (x - cx) + (y - cy) * (y - cy)) for cx, cy in _CENTRE_ROWS)
+    return np.array([float(box)]), np.array([min(DIST_CLIP, dist)])
 
 
 def _space(name: str, sl: slice) -> Space:
