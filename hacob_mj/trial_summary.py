@@ -56,13 +56,6 @@ def _histogram(cells: np.ndarray, groups: np.ndarray, n_groups: int) -> tuple[np
     return hit, table
 
 
-def waves_rule() -> dict:
-    """The waves rule's parameters, recorded beside a verdict."""
-    return {"window": waves.WINDOW, "step": waves.STEP, "rise": waves.RISE, "gap": waves.GAP,
-            "half_level": waves.HALF, "spike": waves.SPIKE, "rise_steps": waves.RISE_STEPS,
-            "statistic": waves.STATISTIC}
-
-
 def summary_of(log: trial_log.TrialLog, path: str | os.PathLike = "<trial>",
                timing: dict | None = None) -> sfile.Summary:
     """The summary of one trial (``path`` names it in errors and in the summary)."""
@@ -127,7 +120,7 @@ def summary_of(log: trial_log.TrialLog, path: str | os.PathLike = "<trial>",
         "no_box_first": int(no_box[0]) if no_box.size else None,
         "abrupt_changes": trial_abrupt_changes(pct),
         # None: too short to judge (the report refuses it, check_length)
-        "waves": {**waves.criteria(centres, *pct), "rule": waves_rule()} if bins >= 2 else None,
+        "waves": {**waves.criteria(centres, *pct), "rule": waves.rule_parameters()} if bins >= 2 else None,
         "timing": timing,
     }
     arrays = {

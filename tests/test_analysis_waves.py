@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from hacob_mj.analysis import behaviour_curves, overlapping_waves, waves_criteria
-from hacob_mj.analysis import calibration
+from hacob_mj.analysis import calibration, waves
 from hacob_mj.analysis.calibration import BEFORE, agreement, load_reference
 from hacob_mj.analysis.synthetic import waves_codes
 from hacob_mj.analysis.waves import fill_hidden, running_median, window_levels
@@ -193,3 +193,15 @@ def test_counts_hold_under_digitisation_noise(ref):
         assert abs(s["mean"]) <= 1.5 and s["largest"] <= 4, (name, s)
     before = calibration.noise_shift(ref, BEFORE)
     assert before["H-P-AMB"]["mean"] <= -4
+
+
+def test_the_rule_in_words_and_its_recorded_parameters_follow_its_constants(monkeypatch):
+    """The report's prose and a summary's record of the rule are made from waves.py's
+    constants, not restated beside them."""
+    monkeypatch.setattr(waves, "WAVES_WINDOW", 3000.0)
+    monkeypatch.setattr(waves, "WAVES_STEP", 20.0)
+    monkeypatch.setattr(waves, "SPIKE", 5)
+    text = waves.rule_text()
+    assert "consecutive 3000-iteration windows" in text and "changes by 20 points or more" in text
+    assert "running median of five windows, so that a spike shorter than three windows" in text
+    assert waves.rule_parameters()["window"] == 3000.0 and waves.rule_parameters()["step"] == 20.0

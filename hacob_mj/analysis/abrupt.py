@@ -3,11 +3,11 @@ from __future__ import annotations
 
 import numpy as np
 
-WINDOW = 10   # bins of the running mean (10 x 100 = 1000 iterations)
-STEP = 10.0   # a change of this many percentage points or more is abrupt
+ABRUPT_WINDOW = 10    # bins of the running mean (10 x 100 = 1000 iterations)
+ABRUPT_STEP = 10.0    # a change of this many percentage points or more is abrupt
 
 
-def abrupt_changes(curve: np.ndarray, window: int = WINDOW, step: float = STEP) -> int:
+def abrupt_changes(curve: np.ndarray, window: int = ABRUPT_WINDOW, step: float = ABRUPT_STEP) -> int:
     """Running mean over ``window`` bins, keep every ``window``-th value, count the steps
     between consecutive kept values of ``step`` points or more."""
     curve = np.asarray(curve, dtype=float)
@@ -21,6 +21,6 @@ def abrupt_changes(curve: np.ndarray, window: int = WINDOW, step: float = STEP) 
     return int((np.round(np.abs(np.diff(mean)), 9) >= step).sum())
 
 
-def trial_abrupt_changes(pct: np.ndarray, window: int = WINDOW, step: float = STEP) -> int:
+def trial_abrupt_changes(pct: np.ndarray, window: int = ABRUPT_WINDOW, step: float = ABRUPT_STEP) -> int:
     """A trial's count: the sum over its behaviour curves (rows of ``pct``)."""
     return int(sum(abrupt_changes(row, window, step) for row in np.asarray(pct)))

@@ -29,7 +29,7 @@ from . import waves
 from .waves import fill_hidden, judge, judged_curves
 
 GRID = {"window": (1000.0, 2000.0, 3000.0), "step": (10.0, 15.0, 20.0), "half_level": (0.3, 0.5, 0.7)}
-DEFAULT = {"window": waves.WINDOW, "step": waves.STEP, "half_level": waves.HALF}
+DEFAULT = {"window": waves.WAVES_WINDOW, "step": waves.WAVES_STEP, "half_level": waves.HALF}
 # the rule's form before its cross-validation (docs/waves-calibration.md): window means, no running median,
 # the rise itself judged for abrupt changes
 BEFORE = {"statistic": "mean", "spike": 1, "rise_steps": 0}

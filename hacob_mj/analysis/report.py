@@ -11,7 +11,7 @@ import numpy as np
 
 from ..fileio import check_folder, check_replaceable, read_json_dict, write_atomic, write_json_atomic
 from ..reference.authors import load_reference
-from . import figures, findings, published
+from . import figures, findings, published, waves
 from .behaviour import CATEGORIES
 from .calibration import expected_bias, load_bias
 from .published import PAPER_ITERATIONS, PAPER_ORDER, PUBLISHED_TRIALS, TABLE1
@@ -20,15 +20,7 @@ from .stats import binomial_ci, median_ci, pairwise
 from ..run_folder import MANIFEST, REPORT_JSON, REPORT_MD, TRIAL_GLOB, find_inputs
 from .trial_measures import TrialSummary, by_configuration, check_comparable, load_summaries
 
-WAVES_RULE = (
-    "Each curve is read as its median over consecutive 2000-iteration windows, then as the running "
-    "median of three windows, so that a spike shorter than two windows does not count. A curve has "
-    "risen at the first window above 10 % or above half its final level (median over the second half), "
-    "whichever is lower; the step out of that window still belongs to the rise, which may be steep. A "
-    "trial meets the criteria when stick and object final levels exceed 10 %, the object rises at least "
-    "1000 iterations after the stick, and after its rise neither curve changes by 15 points or more "
-    "between consecutive windows."
-)
+WAVES_RULE = waves.rule_text()      # the rule in words, for report.json and report.md
 ABRUPT = "abrupt_changes"
 CI_LEVEL = 0.95
 # every file a report may write; an existing one is replaced only where an earlier report

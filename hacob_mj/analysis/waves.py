@@ -30,8 +30,8 @@ from __future__ import annotations
 
 import numpy as np
 
-WINDOW = 2000.0     # iterations per judging window
-STEP = 15.0         # percentage points: a larger change between windows is abrupt
+WAVES_WINDOW = 2000.0   # iterations per judging window
+WAVES_STEP = 15.0       # percentage points: a change of this many or more between windows is abrupt
 RISE = 10.0         # the paper's "more than 10 %"
 GAP = 1000.0        # the paper's "at least 1000 iterations after"
 HALF = 0.5          # a curve has risen when above this fraction of its final level (or 10 %)
@@ -39,6 +39,33 @@ SPIKE = 3           # windows in the running median (1: none)
 RISE_STEPS = 1      # steps out of the rise window that belong to the rise (0: none)
 STATISTIC = "median"   # of the points in a window ("mean": the rule before the cross-validation)
 GRAIN = 100.0       # resampling step for coarse curves (the paper's bin)
+
+
+_COUNTS = ("no", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine")
+
+
+def _count(n: int) -> str:
+    return _COUNTS[n] if 0 <= n < len(_COUNTS) else str(n)
+
+
+def rule_parameters() -> dict:
+    """The rule's parameters, recorded beside a verdict (a trial summary's ``waves``)."""
+    return {"window": WAVES_WINDOW, "step": WAVES_STEP, "rise": RISE, "gap": GAP, "half_level": HALF,
+            "spike": SPIKE, "rise_steps": RISE_STEPS, "statistic": STATISTIC}
+
+
+def rule_text() -> str:
+    """The rule in three sentences, as a report prints it (``waves_rule``), its numbers
+    taken from the constants above so that the report cannot describe another rule."""
+    half = "half" if HALF == 0.5 else f"{HALF:g} of"
+    return (f"Each curve is read as its {STATISTIC} over consecutive {WAVES_WINDOW:.0f}-iteration windows, then "
+            f"as the running median of {_count(SPIKE)} windows, so that a spike shorter than "
+            f"{_count(SPIKE // 2 + 1)} windows does not count. A curve has risen at the first window above "
+            f"{RISE:g} % or above {half} its final level (median over the second half), whichever is lower; "
+            "the step out of that window still belongs to the rise, which may be steep. A trial meets the "
+            f"criteria when stick and object final levels exceed {RISE:g} %, the object rises at least "
+            f"{GAP:.0f} iterations after the stick, and after its rise neither curve changes by {WAVES_STEP:g} "
+            "points or more between consecutive windows.")
 
 
 def _validate(iterations, hand, stick, obj) -> tuple[np.ndarray, ...]:
@@ -65,7 +92,7 @@ def _validate(iterations, hand, stick, obj) -> tuple[np.ndarray, ...]:
     return tuple(arrays)
 
 
-def window_levels(iterations: np.ndarray, curve: np.ndarray, window: float = WINDOW,
+def window_levels(iterations: np.ndarray, curve: np.ndarray, window: float = WAVES_WINDOW,
                   statistic: str = STATISTIC) -> tuple[np.ndarray, np.ndarray]:
     """Medians (or means) of a curve over consecutive windows of ``window`` iterations
     from its first point, whatever its resolution: coarse curves are first interpolated
@@ -99,7 +126,7 @@ def running_median(levels: np.ndarray, width: int = SPIKE) -> np.ndarray:
     return np.median(np.lib.stride_tricks.sliding_window_view(padded, width), axis=1)
 
 
-def judged_curves(iterations, stick, obj, *, window: float = WINDOW, spike: int = SPIKE,
+def judged_curves(iterations, stick, obj, *, window: float = WAVES_WINDOW, spike: int = SPIKE,
                   statistic: str = STATISTIC) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The stick and object curves as the rule reads them: (window centres, stick, object)."""
     t, ms = window_levels(iterations, stick, window, statistic)
@@ -107,7 +134,7 @@ def judged_curves(iterations, stick, obj, *, window: float = WINDOW, spike: int 
     return t, running_median(ms, spike), running_median(mo, spike)
 
 
-def criteria(iterations, hand, stick, object, *, window: float = WINDOW, step: float = STEP,
+def criteria(iterations, hand, stick, object, *, window: float = WAVES_WINDOW, step: float = WAVES_STEP,
              half_level: float = HALF, spike: int = SPIKE, rise_steps: int = RISE_STEPS,
              statistic: str = STATISTIC) -> dict:
     """Each criterion of the rule and what it was computed from (for reports and checks).
@@ -118,7 +145,7 @@ def criteria(iterations, hand, stick, object, *, window: float = WINDOW, step: f
     return judge(t, ms, mo, step=step, half_level=half_level, rise_steps=rise_steps)
 
 
-def judge(t: np.ndarray, ms: np.ndarray, mo: np.ndarray, *, step: float = STEP,
+def judge(t: np.ndarray, ms: np.ndarray, mo: np.ndarray, *, step: float = WAVES_STEP,
           half_level: float = HALF, rise_steps: int = RISE_STEPS) -> dict:
     """The criteria on curves already read as the rule reads them (``judged_curves``)."""
     n = t.shape[0]
