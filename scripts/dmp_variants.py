@@ -41,6 +41,7 @@ from hacob_mj.analysis.published import FIG5_MEDIANS  # noqa: E402
 from hacob_mj.envs.kinematic import KinematicPlanarWorld  # noqa: E402
 from hacob_mj.experiment.trial import run_trial  # noqa: E402
 from hacob_mj.reference.authors import load_reference  # noqa: E402
+from hacob_mj.run_folder import trial_relpath  # noqa: E402
 
 BLOCK = 100_000          # episodes of one F-RmB trial
 CHUNK = 20_000           # episodes rolled out at once
@@ -72,7 +73,7 @@ def early(names, conditions, seeds: int, out: Path) -> tuple[str, dict]:
         world = variant_world(name)
         for c in conditions:
             for seed in range(seeds):
-                run_trial(world, c, EARLY_ITERATIONS, seed).save(out / name / c / f"trial-{seed}.npz")
+                run_trial(world, c, EARLY_ITERATIONS, seed).save(out / name / trial_relpath(c, seed))
         results[name] = fidelity(out / name)
     lines = [f"Learners on the kinematic rules under each DMP, seeds 0-{seeds - 1}, "
              f"{EARLY_ITERATIONS} iterations: mean 'stick' / 'object' % (± standard error).", "",
