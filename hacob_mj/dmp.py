@@ -24,6 +24,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .compiled import kernel, kernels
+
 N_DMPS = 4
 N_BFS = 2
 N_STEPS = 50
@@ -168,14 +170,46 @@ def rollout(m: np.ndarray, n_dmps: int = N_DMPS, dmp: str | DmpSet = DEFAULT_DMP
     return out[0] if single else out
 
 
-def _rollout(params: np.ndarray, n_dmps: int, s: DmpSet) -> np.ndarray:
-    """``rollout`` of parameters already validated and in [-1, 1], shape (n, 3 n_dmps)."""
-    n = params.shape[0]
-    w = WEIGHT_SCALE * params[:, : n_dmps * N_BFS].reshape(n, n_dmps, N_BFS)
-    goal = params[:, n_dmps * N_BFS :]
-    u = goal[:, :, None] * w if s.scaled else w
-    inputs = np.concatenate([goal[:, :, None], u], axis=2)                   # (n, d, 1+B)
-    return np.einsum("tk,ndk->ntd", s.response, inputs)
+def _rollout(params: np.ndarray, n_dmps: int, s: DmpSet, clip: bool = False) -> np.ndarray:
+    """``rollout`` of parameters already validated and in [-1, 1], shape (n, 3 n_dmps);
+    ``clip``: each point clipped to [-1, 1] (``commands``)."""
+    out = np.empty((params.shape[0], N_STEPS, n_dmps))
+    kernels(__name__).rollout_into(np.ascontiguousarray(params, dtype=float), n_dmps, s.response, s.scaled,
+                                   clip, out)
+    return out
+
+
+assert N_BFS == 2, "rollout_into adds the three terms of y_t in einsum's order for 1 + 2 inputs"
+
+
+@kernel("void(f8[:, :], i8, f8[:, :], b1, b1, f8[:, :, :])")
+def rollout_into(params: np.ndarray, n_dmps: int, response: np.ndarray, scaled: bool, clip: bool,
+                 out: np.ndarray) -> None:
+    """out[i, t, d] = response[t] . (goal_d, u_d0, u_d1) for parameters (n, 3 n_dmps), where
+    w_db = 500 m[2d + b], goal_d = m[2 n_dmps + d] and u = goal * w (scaled) or w: the
+    numbers of ``np.einsum("tk,ndk->ntd", response, inputs)``, whose sum of three products
+    is (first + third) + second, added to 0.0 (a sum of zeros is +0.0): tests/test_dmp.py
+    checks the bits. ``clip``: then clipped to [-1, 1] as ``np.clip`` does."""
+    for i in range(params.shape[0]):
+        for d in range(n_dmps):
+            goal = params[i, N_BFS * n_dmps + d]
+            u0 = WEIGHT_SCALE * params[i, N_BFS * d]
+            u1 = WEIGHT_SCALE * params[i, N_BFS * d + 1]
+            if scaled:
+                u0, u1 = goal * u0, goal * u1
+            for t in range(response.shape[0]):
+                y = 0.0 + ((response[t, 0] * goal + response[t, 2] * u1) + response[t, 1] * u0)
+                if clip:
+                    y = clip_value(y, -1.0, 1.0)
+                out[i, t, d] = y
+
+
+@kernel
+def clip_value(x: float, low: float, high: float) -> float:
+    """``np.clip``'s arithmetic for one finite value: max(x, low) then min(., high), each
+    the first operand only when strictly beyond (the sign of a zero follows from it)."""
+    x = x if x > low else low
+    return x if x < high else high
 
 
 def commands(m: np.ndarray, n_dmps: int = N_DMPS, clip: bool = True,
@@ -183,8 +217,10 @@ def commands(m: np.ndarray, n_dmps: int = N_DMPS, clip: bool = True,
     """The per-step commands an episode executes: the rollout, each point clipped to
     [-1, 1] (``clip=False`` keeps the raw rollout: the 'unclipped' worlds, see
     docs/authors-data.md for why they exist)."""
-    traj = rollout(m, n_dmps, dmp)
-    return np.clip(traj, -1.0, 1.0) if clip else traj
+    single = np.ndim(m) == 1
+    params = np.clip(check_motor(m, n_dmps * (N_BFS + 1)), -1.0, 1.0)
+    out = _rollout(params, n_dmps, dmp_set(dmp), clip)
+    return out[0] if single else out
 
 
 def check_bounds(low, high, world: str) -> None:
@@ -201,5 +237,4 @@ def checked_commands(params: np.ndarray, n_dmps: int = N_DMPS, clip: bool = True
     """``commands`` for a world that has already validated its motor parameters (shape
     (n, 3 n_dmps), finite) and clipped them to bounds ``check_bounds`` accepted: the same
     numbers without checking or clipping them twice."""
-    traj = _rollout(params, n_dmps, dmp_set(dmp))
-    return np.clip(traj, -1.0, 1.0) if clip else traj
+    return _rollout(params, n_dmps, dmp_set(dmp), clip)

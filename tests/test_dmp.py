@@ -46,6 +46,26 @@ def test_each_set_rolls_out_its_formulas(name):
         np.testing.assert_allclose(dmp.rollout(m, dmp=name), reference_rollout(m, name), rtol=0, atol=1e-9)
 
 
+def test_compiled_rollout_is_the_einsum_bit_for_bit():
+    # the rollout (compiled) must give the bytes of the matrix product it replaces, signed
+    # zeros included, for every set, 4 and 5 DMPs, parameters at -1, 0, -0.0, 1 and between
+    rng = np.random.default_rng(2)
+    for name in SETS:
+        s = dmp.dmp_set(name)
+        for n_dmps in (4, 5):
+            P = rng.uniform(-1, 1, (4000, 3 * n_dmps))
+            P[:300] = np.round(P[:300])
+            P[300:400] = -0.0
+            n = len(P)
+            w = 500.0 * P[:, : 2 * n_dmps].reshape(n, n_dmps, 2)
+            goal = P[:, 2 * n_dmps:]
+            u = goal[:, :, None] * w if s.scaled else w
+            inputs = np.concatenate([goal[:, :, None], u], axis=2)
+            expected = np.einsum("tk,ndk->ntd", s.response, inputs)
+            assert dmp.rollout(P, n_dmps, dmp=name).tobytes() == expected.tobytes()
+            assert dmp.commands(P, n_dmps, dmp=name).tobytes() == np.clip(expected, -1.0, 1.0).tobytes()
+
+
 def test_first_step_by_hand():
     """y_1 = dt^2 (alpha_y beta_y goal + f_1) from rest, with x_1 = 0.96: here for weights
     (500, 0) and goal 0.5 on the first DMP, where f_1 = 0.96 * 500 psi_0 / (psi_0 + psi_1)."""
@@ -144,15 +164,15 @@ def test_checked_commands_are_the_commands_of_parameters_within_bounds():
 
 def test_the_set_travels_with_a_trial_into_its_summary(tmp_path):
     from hacob_mj import envs
-    from hacob_mj.analysis import summary as sfile
-    from hacob_mj.analysis.reduce import reduce
-    from hacob_mj.experiment import log as trial_log
+    from hacob_mj import summary_file as sfile
+    from hacob_mj import trial_log
+    from hacob_mj.trial_summary import summary_of
     from hacob_mj.experiment.trial import run_trial
     metas = {}
     for world in ("planar_tools_kinematic", "planar_tools_kinematic_pydmps2014"):
         path = run_trial(world, "H-P-AMB", 150, 0).save(tmp_path / world / "trial-0.npz")
         log = trial_log.load(path)
-        summary = reduce(log, path)
+        summary = summary_of(log, path)
         metas[world] = summary.meta["trial"]
         assert log.meta["dmp"] == summary.meta["trial"]["dmp"] == envs.spec(world).dmp
     assert metas["planar_tools_kinematic"]["dmp"] == "forestier2017"

@@ -8,6 +8,8 @@ from hacob_mj.analysis.behaviour import OBJECT, STICK, behaviour
 from hacob_mj.envs import kinematic as K
 from hacob_mj.envs import planar_spec as P
 
+import kinematic_reference as REF
+
 WORLD = envs.load("planar_tools_kinematic")
 OPEN, CLOSED = 0.5, -0.5
 
@@ -39,11 +41,9 @@ def trajectory(segments):
     return traj
 
 
-def run(traj):
-    rec = WORLD.simulate_trajectory(traj[None])
-    s = np.clip(K.outcome(rec["hand"], rec["gripper"], rec["magnets"], rec["ball"])[0],
-                P.SENSORY_LOW, P.SENSORY_HIGH)
-    return rec, s
+def run(traj, geo=K.GEOMETRY):
+    rec = K.run_rules(np.clip(traj, -1.0, 1.0)[None], geo)
+    return rec, np.clip(rec["outcome"][0], P.SENSORY_LOW, P.SENSORY_HIGH)
 
 
 HANDLE1 = np.array([-0.75, 0.25])
@@ -159,7 +159,7 @@ def test_stick_1_is_checked_before_stick_2(monkeypatch):
     # Two sticks side by side with nearly equal lengths, grasped together: both magnets
     # reach the ball at the same step; stick 1 must win.
     monkeypatch.setattr(P, "STICKS", ((0.6, -0.75, 0.25, 0.75), (0.62, -0.72, 0.25, 0.75)))
-    rec, _ = run(catch_trajectory(0.0, length=0.61, handle=np.array([-0.735, 0.25])))
+    rec, _ = run(catch_trajectory(0.0, length=0.61, handle=np.array([-0.735, 0.25])), K.geometry())
     mags = rec["magnets"][0, -1]
     assert np.linalg.norm(mags[0] - mags[1]) > 0.01
     assert np.linalg.norm(mags[1] - np.array(P.BALL_REST)) <= 0.1  # stick 2 was close enough too
@@ -218,11 +218,14 @@ def test_batch_equals_single():
         np.testing.assert_array_equal(S[i], WORLD.execute(M[i]))
 
 
-def test_one_episode_path_is_the_batch_path_bit_for_bit():
-    # execute(m) takes outcome_one (the learner's one episode per call); it must give the
-    # batched rules' bytes: on random episodes, those of them that move a stick, and
-    # scripted grasps, catches and releases (first closing near a handle at step 10, a
-    # second stick, the ball caught then released), with and without the commands' clip
+def test_compiled_rules_are_the_vectorised_numpy_rules_bit_for_bit():
+    # the library's one implementation of the rules (compiled, one episode at a time) must
+    # give the bytes of their vectorised numpy restatement (tests/kinematic_reference.py,
+    # the code every committed trial ran): per-step records and outcomes, on random
+    # episodes, those of them that move a stick, and scripted grasps, catches and releases
+    # (first closing near a handle at step 10, a second stick, the ball caught then
+    # released), with and without the commands' clip; through run_rules (the batch) and
+    # through execute (the learner's one episode per call)
     rng = np.random.default_rng(11)
     traj = dmp.rollout(rng.uniform(-1, 1, (6000, 12)))
     scripted = [grasp_then_move(HANDLE1, 0.1, np.array([0.2, -0.2, 0.1])),
@@ -233,12 +236,23 @@ def test_one_episode_path_is_the_batch_path_bit_for_bit():
     traj = np.concatenate([traj, np.array(scripted), 1.6 * np.array(scripted)])
     for clip in (True, False):
         t = np.clip(traj, -1.0, 1.0) if clip else traj
-        rec = K.simulate(t)
-        batch = K.outcome(rec["hand"], rec["gripper"], rec["magnets"], rec["ball"])
-        one = np.concatenate([K.outcome_one(t[i:i + 1]) for i in range(len(t))])
-        moved = (batch[:, 9:] != batch[0, 9:]).any(axis=1)
-        assert moved.sum() >= 40 and (batch[:, P.LAYOUT.index("ball_x")] != P.BALL_REST[0]).sum() >= 4
-        assert one.tobytes() == batch.tobytes()
+        ref = REF.simulate(t)
+        expected = REF.outcome(ref["hand"], ref["gripper"], ref["magnets"], ref["ball"])
+        rec = K.run_rules(t)
+        for key in ("hand", "gripper", "magnets", "ball"):
+            assert rec[key].tobytes() == ref[key].tobytes(), key
+        assert rec["outcome"].tobytes() == expected.tobytes()
+        moved = (expected[:, 9:] != expected[0, 9:]).any(axis=1)
+        assert moved.sum() >= 40 and (expected[:, P.LAYOUT.index("ball_x")] != P.BALL_REST[0]).sum() >= 4
+    # execute: the world's DMP, clip and bounds, then the same rules
+    M = rng.uniform(-1.2, 1.2, (3000, 12))
+    for world in (WORLD, envs.load("planar_tools_kinematic_unclipped")):
+        t = dmp.commands(np.clip(M, -1, 1), clip=world.clip_commands)
+        ref = REF.simulate(t)
+        expected = np.clip(REF.outcome(ref["hand"], ref["gripper"], ref["magnets"], ref["ball"]),
+                           P.SENSORY_LOW, P.SENSORY_HIGH)
+        assert np.array([world.execute(m) for m in M]).tobytes() == expected.tobytes()
+        assert world.execute_batch(M).tobytes() == expected.tobytes()
 
 
 def test_random_babbling_rates_are_the_measured_ones():
@@ -277,9 +291,8 @@ def test_unclipped_variant_differs_only_where_commands_leave_the_range():
     np.testing.assert_array_equal(S[inside], R[inside])
     # (some leave the range only in the gripper command or between the sampled steps)
     assert (np.abs(S[~inside] - R[~inside]).max(axis=1) > 1e-6).mean() > 0.5
-    rec = K.simulate(dmp.rollout(M[~inside][:5]))
-    np.testing.assert_allclose(R[~inside][:5], np.clip(K.outcome(rec["hand"], rec["gripper"], rec["magnets"], rec["ball"]),
-                                                       P.SENSORY_LOW, P.SENSORY_HIGH))
+    rec = K.run_rules(dmp.rollout(M[~inside][:5]))
+    np.testing.assert_allclose(R[~inside][:5], np.clip(rec["outcome"], P.SENSORY_LOW, P.SENSORY_HIGH))
 
 
 def test_box_outcome_of_one_ball_is_the_batch_answer_bit_for_bit():
@@ -308,5 +321,5 @@ def test_arm_and_grasp_arithmetic_are_the_plain_numpy_definitions_bit_for_bit():
     plain = np.stack([(lengths * np.cos(rad)).sum(-1), (lengths * np.sin(rad)).sum(-1)], -1)
     assert hand.tobytes() == plain.tobytes()
     assert angle.tobytes() == K.wrap(0.5 + np.cumsum(q, axis=-1)[:, -1]).tobytes()
-    d = hand[:, None, :] - K.REST_HANDLE
+    d = hand[:, None, :] - REF.REST_HANDLE
     assert np.array_equal(np.sqrt(d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1]), np.linalg.norm(d, axis=2))

@@ -22,11 +22,17 @@ def grid_data(rng, n, dim):
     return rng.integers(0, 4, size=(n, dim)).astype(float)
 
 
+# tree mode runs compiled trees where the kernels are built (hacob_mj.compiled), scipy's
+# otherwise: both must give the brute-force answers
+TREES = [True, False]
+
+
 @pytest.mark.parametrize("dim", [2, 6, 9, 25])
 @pytest.mark.parametrize("use_tree", [True, False])
-def test_nearest_matches_brute_force_while_growing(dim, use_tree):
+@pytest.mark.parametrize("compiled", TREES)
+def test_nearest_matches_brute_force_while_growing(dim, use_tree, compiled):
     rng = np.random.default_rng(dim)
-    index = ExactIndex(dim, use_tree=use_tree, capacity=4)
+    index = ExactIndex(dim, use_tree=use_tree, capacity=4, compiled=compiled)
     cont = rng.normal(size=(1500, dim))
     grid = grid_data(rng, 1500, dim)
     data = np.where(rng.random(1500)[:, None] < 0.5, cont, grid)
@@ -42,17 +48,19 @@ def test_nearest_matches_brute_force_while_growing(dim, use_tree):
                 assert d == dmin
                 checked_ties += len(want) > 1
     assert checked_ties > 20                      # the exact-tie path was exercised
-    assert not use_tree or len(index._trees) >= 1   # the tree path was used
+    assert not use_tree or index.n_trees >= 1       # the tree path was used
+    assert index._compiled == (use_tree and compiled) and index._compiled_scan == (not use_tree and compiled)
 
 
-def test_bulk_recent_and_buffer_together():
+@pytest.mark.parametrize("compiled", TREES)
+def test_bulk_recent_and_buffer_together(compiled):
     rng = np.random.default_rng(9)
     data = np.vstack([grid_data(rng, 2500, 2), rng.normal(size=(2500, 2))])[rng.permutation(5000)]
-    index = ExactIndex(2, use_tree=True)
+    index = ExactIndex(2, use_tree=True, compiled=compiled)
     seen = set()
     for i, p in enumerate(data):
         index.add(p)
-        seen.add((len(index._trees), index._n > index._nr))
+        seen.add((index.n_trees, index._n > index._nr))
         if i % 97 == 0:
             for q in (rng.integers(0, 4, 2) + 0.5, rng.normal(size=2) * 5, data[rng.integers(i + 1)]):
                 want, dmin = brute_nearest(data[: i + 1], q)
@@ -62,13 +70,14 @@ def test_bulk_recent_and_buffer_together():
     assert (2, True) in seen      # both trees and a non-empty buffer were queried together
 
 
-@pytest.mark.parametrize("dim", [2, 9])
+@pytest.mark.parametrize("dim", [2, 6, 9])
 @pytest.mark.parametrize("use_tree", [True, False])
-def test_knn_matches_brute_force(dim, use_tree):
+@pytest.mark.parametrize("compiled", TREES)
+def test_knn_matches_brute_force(dim, use_tree, compiled):
     rng = np.random.default_rng(1)
     data = np.vstack([rng.uniform(-1, 1, (1200, dim)), grid_data(rng, 600, dim)])
     rng.shuffle(data)
-    index = ExactIndex(dim, use_tree=use_tree)
+    index = ExactIndex(dim, use_tree=use_tree, compiled=compiled)
     for i, p in enumerate(data):
         index.add(p)
         if i in (0, 5, 19, 20, 21, 300, 1000, 1799):
@@ -80,8 +89,9 @@ def test_knn_matches_brute_force(dim, use_tree):
             assert np.array_equal(index.knn(q, 20), brute_knn(data[: i + 1], q, 20))
 
 
-def test_all_identical_points_are_all_returned():
-    index = ExactIndex(3)
+@pytest.mark.parametrize("compiled", TREES)
+def test_all_identical_points_are_all_returned(compiled):
+    index = ExactIndex(3, compiled=compiled)
     for _ in range(700):
         index.add(np.array([0.0, 1.2, -0.0]))
     ids, d = index.nearest(np.array([5.0, 5.0, 5.0]))

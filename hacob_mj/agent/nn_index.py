@@ -28,6 +28,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import cKDTree
 
+from ..compiled import compiled_in_use, kernel, kernels
+
 # default method by dimension, for data and queries spread alike (the interest models'
 # goals): a KD-tree up to this dimension, the scan above (measured at 20k-100k points)
 TREE_MAX_DIM = 6
@@ -99,7 +101,8 @@ class StoredPoints:
 class ExactIndex(StoredPoints):
     """Points in ``dim`` dimensions, ids 0, 1, ... in insertion order."""
 
-    def __init__(self, dim: int, use_tree: bool | None = None, capacity: int = 1024):
+    def __init__(self, dim: int, use_tree: bool | None = None, capacity: int = 1024,
+                 compiled: bool | None = None):
         super().__init__(dim, capacity)
         self.use_tree = dim <= TREE_MAX_DIM if use_tree is None else bool(use_tree)
         # the filter's copy: float32, one row per dimension, and |p|^2; made at the first
@@ -111,6 +114,13 @@ class ExactIndex(StoredPoints):
         self._trees: list[tuple[cKDTree, int]] = []     # (tree, id of its first point)
         self._nb = 0
         self._nr = 0
+        # tree mode, compiled (``compiled``: by default where the kernels are): (perm,
+        # nodes, boxes) of the bulk and the recent tree, instead of scipy's
+        use = compiled_in_use(__name__) if compiled is None else bool(compiled)
+        self._compiled = self.use_tree and use
+        self._compiled_scan = not self.use_tree and use
+        self._approx: np.ndarray | None = None       # the compiled scan's float32 scratch
+        self._ktrees = [_empty_tree(self.dim), _empty_tree(self.dim)]
 
     def add(self, x) -> int:
         x, n = self._append(x)
@@ -128,8 +138,23 @@ class ExactIndex(StoredPoints):
             self._rebuild()
         return n
 
+    @property
+    def n_trees(self) -> int:
+        """How many trees tree mode holds now (0 before the first rebuild)."""
+        if self._compiled:
+            return sum(1 for perm, _, _ in self._ktrees if perm.shape[0])
+        return len(self._trees)
+
     def _rebuild(self) -> None:
         n = self._n
+        if self._compiled:
+            if n - self._nb > self._nb // RECENT_FRACTION:
+                self._nb = self._nr = n
+                self._ktrees = [_build_tree(self._p, 0, n), _empty_tree(self.dim)]
+            else:
+                self._nr = n
+                self._ktrees[1] = _build_tree(self._p, self._nb, n)
+            return
         build = lambda a, b: (cKDTree(self._p[a:b].copy(), balanced_tree=False, compact_nodes=False), a)
         if n - self._nb > self._nb // RECENT_FRACTION:
             self._nb = self._nr = n       # everything into the bulk tree
@@ -171,6 +196,8 @@ class ExactIndex(StoredPoints):
     def _candidates(self, x: np.ndarray, k: int) -> np.ndarray:
         if not self.use_tree:
             return self._filter(x, k)
+        if self._compiled:                        # (``nearest`` in tree mode: not on a hot path)
+            return np.arange(self._n)
         parts = [np.arange(self._nr, self._n)]    # the buffer: all of it, exact below
         for tree, first in self._trees:
             kk = min(k + 1, tree.n)
@@ -188,13 +215,294 @@ class ExactIndex(StoredPoints):
 
     # -- exact answers ---------------------------------------------------------------------
 
+    def _scan_ready(self) -> np.ndarray:
+        """The compiled scan's inputs kept up (the float32 copy, a scratch as long)."""
+        if self._pt is None:
+            self._scan_copy()
+        if self._approx is None or self._approx.shape[0] < self._pt.shape[1]:
+            self._approx = np.empty(self._pt.shape[1], dtype=np.float32)
+            self._tied_ids = np.empty(self._pt.shape[1], dtype=np.int64)
+        return self._approx
+
+    def nearest(self, x) -> tuple[np.ndarray, float]:
+        if not self._compiled_scan or self._n == 0:
+            return super().nearest(x)
+        x = np.asarray(x, dtype=float)
+        approx, dmin = self._scan_ready(), np.empty(1)
+        count = kernels(__name__)._scan_nearest(self._pt, self._sq, self._p, self._n, x, self._sq_max,
+                                                approx, self._tied_ids, dmin)
+        return self._tied_ids[:count].copy(), float(dmin[0])
+
     def knn(self, x, k: int) -> np.ndarray:
         """Ids of the k nearest points (all if fewer), by (exact distance, id)."""
         if self._n == 0:
             return np.empty(0, dtype=np.intp)
         x = np.asarray(x, dtype=float)
         k = min(int(k), self._n)
+        if self._compiled_scan:
+            out, approx = np.empty(k, dtype=np.int64), self._scan_ready()
+            kernels(__name__)._scan_knn(self._pt, self._sq, self._p, self._n, x, self._sq_max, k, approx, out)
+            return out
+        if self._compiled:
+            out = np.empty(k, dtype=np.int64)
+            (p0, n0, b0), (p1, n1, b1) = self._ktrees
+            kernels(__name__)._knn(self._p, x, k, p0, n0, b0, p1, n1, b1, self._nr, self._n, out)
+            return out
         cand = self._candidates(x, k)            # distinct ids (disjoint parts)
         d = sqdist(self._p[cand], x)
         order = np.lexsort((cand, d))[:k]
         return cand[order]
+
+
+# -- compiled tree mode -------------------------------------------------------------------
+# The same answers as the scipy trees above (every query is exact), without Python around
+# each query: a KD-tree per part (median splits on the widest coordinate, leaves of LEAF
+# points, a bounding box per node), searched for the k best by (exact distance, id) with a
+# box test that can only visit more nodes than needed, never fewer.
+
+LEAF = 16
+_PRUNE = 1e-9        # a node is skipped only when its box is this much farther than the k-th
+
+
+@kernel
+def _sqdist_one(p: np.ndarray, i: int, x: np.ndarray) -> float:
+    """``sqdist``'s number for row i of p: numpy's sum of the d squared differences (one
+    sum for d < 8, eight interleaved ones then the rest from d = 8 on)."""
+    d = x.shape[0]
+    if d < 8:
+        s = 0.0
+        for j in range(d):
+            v = p[i, j] - x[j]
+            s += v * v
+        return s
+    r = np.empty(8)
+    for j in range(8):
+        v = p[i, j] - x[j]
+        r[j] = v * v
+    j = 8
+    while j < d - d % 8:
+        for u in range(8):
+            v = p[i, j + u] - x[j + u]
+            r[u] += v * v
+        j += 8
+    s = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]))
+    while j < d:
+        v = p[i, j] - x[j]
+        s += v * v
+        j += 1
+    return s
+
+
+@kernel("i8(f8[:, :], i8, i8, i8[:], i8[:, :], f8[:, :, :])")
+def _tree_build(p, first, stop, perm, nodes, boxes) -> int:
+    """A KD-tree over rows [first, stop) of p: ``perm`` (stop - first) holds the rows in
+    leaf order; node i is ``nodes[i] = (start, end, left, right)`` into perm (left = -1
+    at a leaf) and ``boxes[i] = (low, high)`` of its points. Returns the node count."""
+    for i in range(stop - first):
+        perm[i] = first + i
+    d = p.shape[1]
+    stack = np.empty((128, 2), dtype=np.int64)
+    stack[0, 0], stack[0, 1] = 0, 0          # (node, unused)
+    nodes[0, 0], nodes[0, 1] = 0, stop - first
+    n_nodes, top = 1, 1
+    while top > 0:
+        top -= 1
+        node = stack[top, 0]
+        s, e = nodes[node, 0], nodes[node, 1]
+        for j in range(d):
+            lo, hi = np.inf, -np.inf
+            for t in range(s, e):
+                v = p[perm[t], j]
+                lo = min(lo, v)
+                hi = max(hi, v)
+            boxes[node, 0, j], boxes[node, 1, j] = lo, hi
+        nodes[node, 2] = nodes[node, 3] = -1
+        if e - s <= LEAF:
+            continue
+        widest, span = 0, -1.0
+        for j in range(d):
+            w = boxes[node, 1, j] - boxes[node, 0, j]
+            if w > span:
+                widest, span = j, w
+        if span <= 0.0:
+            continue                          # identical points: one leaf
+        keys = np.empty(e - s)
+        for t in range(s, e):
+            keys[t - s] = p[perm[t], widest]
+        order = np.argsort(keys, kind="mergesort")
+        part = perm[s:e].copy()
+        for t in range(e - s):
+            perm[s + t] = part[order[t]]
+        mid = s + (e - s) // 2
+        for child, (cs, ce) in enumerate(((s, mid), (mid, e))):
+            nodes[n_nodes, 0], nodes[n_nodes, 1] = cs, ce
+            nodes[node, 2 + child] = n_nodes
+            stack[top, 0] = n_nodes
+            top += 1
+            n_nodes += 1
+    return n_nodes
+
+
+@kernel
+def _offer(dist, ids, count, k, d, i) -> int:
+    """Insert (d, i) among the ``count`` best kept in (dist, ids), sorted by (distance, id),
+    keeping at most k. Returns the new count."""
+    if count == k and (d > dist[k - 1] or (d == dist[k - 1] and i > ids[k - 1])):
+        return count
+    at = count if count < k else k - 1
+    while at > 0 and (dist[at - 1] > d or (dist[at - 1] == d and ids[at - 1] > i)):
+        if at < k:
+            dist[at], ids[at] = dist[at - 1], ids[at - 1]
+        at -= 1
+    dist[at], ids[at] = d, i
+    return min(count + 1, k)
+
+
+@kernel
+def _tree_search(p, x, perm, nodes, boxes, dist, ids, count, k) -> int:
+    """Offer every point of the tree that can be among the k best to (dist, ids)."""
+    d = x.shape[0]
+    stack = np.empty(128, dtype=np.int64)
+    stack[0] = 0
+    top = 1
+    while top > 0:
+        top -= 1
+        node = stack[top]
+        gap = 0.0
+        for j in range(d):
+            g = boxes[node, 0, j] - x[j]
+            if g < 0.0:
+                g = x[j] - boxes[node, 1, j]
+            if g > 0.0:
+                gap += g * g
+        if count == k and gap > dist[k - 1] * (1.0 + _PRUNE):
+            continue
+        left = nodes[node, 2]
+        if left < 0:
+            for t in range(nodes[node, 0], nodes[node, 1]):
+                i = perm[t]
+                count = _offer(dist, ids, count, k, _sqdist_one(p, i, x), i)
+            continue
+        right = nodes[node, 3]
+        # the nearer child last on the stack: searched first
+        if _nearer_right(boxes, left, right, x):
+            stack[top], stack[top + 1] = left, right
+        else:
+            stack[top], stack[top + 1] = right, left
+        top += 2
+    return count
+
+
+@kernel
+def _nearer_right(boxes, left, right, x) -> bool:
+    """Whether x is nearer the right child's box centre than the left's (search order only)."""
+    dl = dr = 0.0
+    for j in range(x.shape[0]):
+        cl = 0.5 * (boxes[left, 0, j] + boxes[left, 1, j]) - x[j]
+        cr = 0.5 * (boxes[right, 0, j] + boxes[right, 1, j]) - x[j]
+        dl += cl * cl
+        dr += cr * cr
+    return dr < dl
+
+
+@kernel("i8(f8[:, :], f8[:], i8, i8[:], i8[:, :], f8[:, :, :], i8[:], i8[:, :], f8[:, :, :], i8, i8, i8[:])")
+def _knn(p, x, k, perm0, nodes0, boxes0, perm1, nodes1, boxes1, buffer_start, n, out) -> int:
+    """The k nearest rows of p[:n] to x by (exact distance, id) into ``out``: the bulk tree
+    (perm0, nodes0, boxes0), the recent one (perm1...; an empty perm1 when there is none)
+    and the rows [buffer_start, n) scanned. Returns how many (min(k, n))."""
+    dist = np.empty(k)
+    ids = np.empty(k, dtype=np.int64)
+    count = 0
+    for i in range(buffer_start, n):
+        count = _offer(dist, ids, count, k, _sqdist_one(p, i, x), i)
+    if perm0.shape[0]:
+        count = _tree_search(p, x, perm0, nodes0, boxes0, dist, ids, count, k)
+    if perm1.shape[0]:
+        count = _tree_search(p, x, perm1, nodes1, boxes1, dist, ids, count, k)
+    for j in range(count):
+        out[j] = ids[j]
+    return count
+
+
+def _empty_tree(dim: int):
+    return (np.empty(0, dtype=np.int64), np.zeros((1, 4), dtype=np.int64), np.zeros((1, 2, dim)))
+
+
+def _build_tree(p: np.ndarray, first: int, stop: int):
+    """The compiled tree over rows [first, stop) of p: (perm, nodes, boxes)."""
+    m = stop - first
+    size = 4 * (m // LEAF) + 8
+    perm = np.empty(m, dtype=np.int64)
+    nodes = np.empty((size, 4), dtype=np.int64)
+    boxes = np.empty((size, 2, p.shape[1]))
+    used = kernels(__name__)._tree_build(p, first, stop, perm, nodes, boxes)
+    return perm, nodes[:used], boxes[:used]
+
+
+# -- compiled scan mode ---------------------------------------------------------------------
+# ``_filter`` and the exact choice after it in one pass each: the float32 filter summed
+# coordinate by coordinate from |p|^2 (another order of the same float32 terms than the
+# einsum's; the margin is doubled for it), then the exact ``sqdist`` of the candidates.
+
+@kernel
+def _scan_filter(pt, sq, n, x, approx) -> None:
+    """approx[:n] = |p|^2 - 2 p.x in float32, from the transposed float32 copy pt."""
+    for i in range(n):
+        approx[i] = sq[i]
+    for j in range(x.shape[0]):
+        c = np.float32(-2.0) * np.float32(x[j])
+        for i in range(n):
+            approx[i] += c * pt[j, i]
+
+
+@kernel
+def _scan_margin(ref, x, sq_max) -> float:
+    """The filter's limit above its reference value ref (the least or the k-th approx)."""
+    xx = 0.0
+    for j in range(x.shape[0]):
+        xx += x[j] * x[j]
+    bound = 16.0 * (x.shape[0] + 7) * _EPS32 * (np.sqrt(sq_max) + np.sqrt(xx)) ** 2
+    return ref + 2.0 * bound + _REL * max(ref + xx, 0.0)
+
+
+@kernel("i8(f4[:, :], f4[:], f8[:, :], i8, f8[:], f8, f4[:], i8[:], f8[:])")
+def _scan_nearest(pt, sq, p, n, x, sq_max, approx, ids, dmin) -> int:
+    """Every row of p[:n] at the exact minimum of ``sqdist`` to x, ascending, into ids;
+    that minimum into dmin[0]. Returns how many."""
+    _scan_filter(pt, sq, n, x, approx)
+    ref = np.inf
+    for i in range(n):
+        ref = min(ref, np.float64(approx[i]))
+    limit = _scan_margin(ref, x, sq_max)
+    best, count = np.inf, 0
+    for i in range(n):
+        if approx[i] <= limit:
+            d = _sqdist_one(p, i, x)
+            if d < best:
+                best, count = d, 0
+            if d == best:
+                ids[count] = i
+                count += 1
+    dmin[0] = best
+    return count
+
+
+@kernel("i8(f4[:, :], f4[:], f8[:, :], i8, f8[:], f8, i8, f4[:], i8[:])")
+def _scan_knn(pt, sq, p, n, x, sq_max, k, approx, out) -> int:
+    """The k nearest rows of p[:n] to x by (exact distance, id) into out. Returns
+    min(k, n)."""
+    _scan_filter(pt, sq, n, x, approx)
+    top = np.empty(k)
+    ids = np.empty(k, dtype=np.int64)
+    count = 0
+    for i in range(n):                       # the k least approx values: the k-th
+        count = _offer(top, ids, count, k, np.float64(approx[i]), i)
+    limit = _scan_margin(top[count - 1], x, sq_max)
+    dist = np.empty(k)
+    count = 0
+    for i in range(n):
+        if approx[i] <= limit:
+            count = _offer(dist, ids, count, k, _sqdist_one(p, i, x), i)
+    for j in range(count):
+        out[j] = ids[j]
+    return count
