@@ -183,6 +183,19 @@ def test_softmax_at_another_temperature_registers_as_its_own_rule():
     assert within([p], [math.e / (math.e + 5)], n)
 
 
+def test_registry_interfaces_describe_the_learner_a_rule_is_given():
+    # the rules' view of the learner lives in the registry, which imports no part of the
+    # learner; the learner and its modules have what the view names
+    from hacob_mj.agent.strategies import registry
+    for condition in ("H-P-AMB", "H-P-AMB-global", "F-RGB"):
+        L = Learner(SPEC, make_condition(condition))
+        assert isinstance(L, registry.Learner) and isinstance(L.spec, registry.Spec)
+        for mod in L.modules:
+            assert isinstance(mod, registry.Module) and isinstance(mod.sm, registry.NearestOutputs)
+            assert isinstance(mod.interest, registry.InterestMeasure)
+    assert not isinstance(object(), registry.Module)
+
+
 # --- by import path, in a suite's worker processes -----------------------------------------
 
 OUTSIDE = '''"""Curiosity rules of a user, outside hacob_mj: a suite's workers import this module."""

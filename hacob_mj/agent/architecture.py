@@ -4,7 +4,8 @@ The hierarchy comes from ``world.spec.hierarchy``: module i's input space is pro
 its children (the modules whose output it is), down to the motor module. A module with
 several children (``spec.tool_choice``) chooses among them. Which module babbles, which
 tool is chosen and how interest is measured are the condition's strategies
-(``hacob_mj.agent.strategies``). Nothing here depends on the 2D world: other spaces and
+(``hacob_mj.agent.strategies``); a rule is given this learner (what it may read of it:
+``strategies.Learner``). Nothing here depends on the 2D world: other spaces and
 dimensions reuse it.
 
 One iteration is ``plan`` (choose a module and a goal, infer down the chain to m),

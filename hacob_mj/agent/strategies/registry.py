@@ -12,34 +12,19 @@ start with only the built-in rules; an import path lets them find a rule of the 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Callable, Protocol
+from typing import Callable, Protocol, Sequence, runtime_checkable
 
 import numpy as np
 
 from ...imports import resolve
 
-# The interfaces take the learner (``architecture.Learner``) and its modules
-# (``modules.LearningModule``), which build their rules from this registry: typed Any here,
-# so that the registry imports neither (no import cycle, not even for type checkers).
-Learner = LearningModule = Any
 
+# What a rule is given. The learner (``architecture.Learner``) and its modules
+# (``modules.LearningModule``) have these attributes and more; a rule reads only these,
+# so that the rules and this registry need neither (the learner imports the registry,
+# never the other way round).
 
-class ModelBabbling(Protocol):
-    """Which module picks the goal of an iteration. Built by ``factory(condition)``."""
-
-    def __call__(self, learner: "Learner", rng: np.random.Generator) -> int:
-        """A position in ``learner.modules``; random draws only from ``rng``."""
-
-
-class ToolChoice(Protocol):
-    """Which child of a module reaches the goal it asks of its input space (the tool).
-    Built by ``factory(condition)``."""
-
-    def __call__(self, learner: "Learner", chooser: "LearningModule", goal: np.ndarray,
-                 rng: np.random.Generator) -> int:
-        """One of ``chooser.children`` (positions in ``learner.modules``)."""
-
-
+@runtime_checkable
 class InterestMeasure(Protocol):
     """A module's goals and interest. Built by ``factory(low, high, condition)``, the
     bounds of the module's output space."""
@@ -54,6 +39,59 @@ class InterestMeasure(Protocol):
 
     def __len__(self) -> int:
         """Goals scored so far."""
+
+
+@runtime_checkable
+class NearestOutputs(Protocol):
+    """A module's sensorimotor model, as a rule sees it."""
+
+    def nearest_sqdist(self, y: np.ndarray) -> float:
+        """Squared distance from ``y`` to the nearest output stored."""
+
+
+@runtime_checkable
+class Module(Protocol):
+    """One learning module, as a rule sees it."""
+
+    children: tuple[int, ...]              # positions in ``learner.modules`` of those producing its input
+    in_slice: slice | None                 # where its input is in the outcome (None: the motor vector)
+    interest: InterestMeasure
+    sm: NearestOutputs
+
+
+@runtime_checkable
+class Spec(Protocol):
+    sensory_dim: int                       # the outcome vector's length
+
+
+@runtime_checkable
+class Learner(Protocol):
+    """The learner, as a rule sees it."""
+
+    modules: Sequence[Module]
+    spec: Spec
+
+    @property
+    def n_modules(self) -> int: ...
+
+    def interests(self) -> np.ndarray:
+        """Every module's interest, in the order of ``modules``."""
+
+
+class ModelBabbling(Protocol):
+    """Which module picks the goal of an iteration. Built by ``factory(condition)``."""
+
+    def __call__(self, learner: "Learner", rng: np.random.Generator) -> int:
+        """A position in ``learner.modules``; random draws only from ``rng``."""
+
+
+class ToolChoice(Protocol):
+    """Which child of a module reaches the goal it asks of its input space (the tool).
+    Built by ``factory(condition)``."""
+
+    def __call__(self, learner: "Learner", chooser: "Module", goal: np.ndarray,
+                 rng: np.random.Generator) -> int:
+        """One of ``chooser.children`` (positions in ``learner.modules``)."""
 
 
 @dataclass(frozen=True)
