@@ -55,7 +55,7 @@ def test_learning_set_is_chain_plus_ancestors(episodes):
         assert int(L.numbers[plan.babbling]) == number
     # the ball never moved in 400 random episodes: the tools tie every time, won by
     # module 3 as in 2016, or either with random tool ties
-    for L, tools in ((L, {3}), (filled(episodes=episodes, tool_tie_rule="random"), {3, 6})):
+    for L, tools in ((L, {3}), (filled(episodes=episodes, tool_choice={"tie_rule": "random"}), {3, 6})):
         seen = set()
         for _ in range(60):
             plan = L.plan(rng, module=L.position(4))
@@ -103,7 +103,7 @@ def test_noise_only_at_the_motor_module(episodes):
 
 def test_tool_choice_more_competent_and_its_ties():
     def chooser(tie_rule="random"):
-        L = Learner(SPEC, make_condition("H-P-AMB", {"tool_tie_rule": tie_rule, "tool_query": "direct"}))
+        L = Learner(SPEC, make_condition("H-P-AMB", {"tool_choice": {"tie_rule": tie_rule, "query": "direct"}}))
         return L, L.modules[L.position(4)], L.modules[L.position(3)], L.modules[L.position(6)]
 
     L, m4, m3, m6 = chooser()
@@ -153,7 +153,7 @@ def frequencies(L, rng, n):
 ])
 def test_model_babbling_probabilities(condition, weights, want):
     if condition == "H-GR-AMB-random-ties":
-        L = Learner(SPEC, make_condition("H-GR-AMB", {"babbling_tie_rule": "random"}))
+        L = Learner(SPEC, make_condition("H-GR-AMB", {"model_babbling.tie_rule": "random"}))
     else:
         L = Learner(SPEC, make_condition(condition))
     for mod, w in zip(L.modules, weights):
@@ -164,7 +164,7 @@ def test_model_babbling_probabilities(condition, weights, want):
 
 
 def test_greedy_first_tie_rule_and_epsilon_zero():
-    L = Learner(SPEC, make_condition("H-GR-AMB", {"babbling_tie_rule": "first", "epsilon": 0.0}))
+    L = Learner(SPEC, make_condition("H-GR-AMB", {"model_babbling": {"tie_rule": "first", "epsilon": 0.0}}))
     for mod, w in zip(L.modules, [0.4, 0.2, 0.3, 0.0, 0.0, 0.4]):
         mod.interest.interest = w
     assert set(frequencies(L, np.random.default_rng(7), 200).nonzero()[0]) == {0}

@@ -101,7 +101,7 @@ def tool_learner(**overrides):
 def test_competence_tool_choice_looks_up_the_tiled_goal(query, chosen):
     # module 3 has seen the ball at (0.2, 0.8), module 6 at (0.8, 0.2). The goal (0.2, 0.8)
     # is module 3's; the 2016 supervisor looked up (0.8, 0.2), its mirror image
-    L, m4, m3, m6 = tool_learner(tool_query=query)
+    L, m4, m3, m6 = tool_learner(tool_choice={"query": query})
     m3.sm.add(np.zeros(6), [0.2, 0.8])
     m6.sm.add(np.zeros(6), [0.8, 0.2])
     goal = np.array([0.2, 0.8])
@@ -136,7 +136,7 @@ def test_the_chosen_tool_gets_the_goal_itself():
 
 @pytest.mark.parametrize("rule,winner", [("first", {0}), ("random", {0, 1, 2})])
 def test_greedy_ties_to_the_lowest_numbered_module(rule, winner):
-    L = Learner(SPEC, make_condition("H-GR-AMB", {"epsilon": 0.0, "babbling_tie_rule": rule}))
+    L = Learner(SPEC, make_condition("H-GR-AMB", {"model_babbling": {"epsilon": 0.0, "tie_rule": rule}}))
     for mod, w in zip(L.modules, [0.3, 0.3, 0.3, 0.1, 0.0, 0.0]):
         mod.interest.interest = w
     rng = np.random.default_rng(2)

@@ -21,7 +21,7 @@ SUITE = f'''world = "{WORLD}"
 iterations = 60
 trials = {{trials}}
 conditions = ["{CONDITION}", "H-P-AMB",
-              {{{{ name = "{CONDITION}", label = "curious-k3", overrides = {{{{ k = 3 }}}} }}}}]
+              {{{{ name = "{CONDITION}", label = "curious-k3", overrides = {{{{ interest_measure.k = 3 }}}} }}}}]
 '''
 QUIET = {"progress": False, "echo": lambda text: None}
 

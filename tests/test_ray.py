@@ -24,7 +24,7 @@ SUITE = '''world = "planar_tools_kinematic"
 iterations = 120
 trials = {trials}
 conditions = ["F-RmB", "H-P-AMB", "H-P-AMB-CTC",
-              {{ name = "H-RMB", label = "H-RMB-eps", overrides = {{ epsilon = 0.3 }} }}]
+              {{ name = "H-P-AMB", label = "H-P-AMB-eps", overrides = {{ model_babbling = {{ epsilon = 0.3 }} }} }}]
 '''
 
 
@@ -54,7 +54,7 @@ def test_ray_gives_the_same_files_as_the_process_pool(tmp_path, monkeypatch):
     assert files(out) == files(tmp_path / "pool")
     manifest = json.loads((out / "manifest.json").read_text())
     assert manifest["executor"] == "ray" and manifest["counts"] == {"done": 8, "failed": 4}
-    assert trial_log.load(out / "H-RMB-eps/trial-1.npz").meta["config"]["epsilon"] == 0.3
+    assert trial_log.load(out / "H-P-AMB-eps/trial-1.npz").meta["config"]["epsilon"] == 0.3
 
     # the process pool, resuming into the same folder, finds the Ray files complete
     again = S.run_suite(load_suite(tmp_path / "pool.toml"), out, workers=2, **quiet)

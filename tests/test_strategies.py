@@ -10,6 +10,7 @@ from hacob_mj import envs
 from hacob_mj.agent import Learner, make_condition, strategies
 from hacob_mj.agent.conditions import Condition
 from hacob_mj.agent.interest import GlobalProgress
+from hacob_mj.agent.strategies import Rule
 
 SPEC = envs.spec("planar_tools_kinematic")
 
@@ -52,8 +53,9 @@ def test_softmax_uniform_at_zero_and_no_overflow():
     f = np.bincount([choice.softmax([0.0] * 3, 0.1, rng) for _ in range(n)], minlength=3) / n
     assert within(f, np.full(3, 1 / 3), n)
     assert {choice.softmax([500.0, 1.0, 0.0], 0.1, rng) for _ in range(50)} == {0}   # exp(5000) overflows
-    with pytest.raises(ValueError, match="temperature must be > 0"):
-        strategies.babbling.softmax(0.0)
+    for bad in (0.0, -1.0, float("inf")):
+        with pytest.raises(ValueError, match="'model_babbling.temperature' .* must be (finite and > 0|a finite number)"):
+            make_condition("H-SM-AMB", {"model_babbling.temperature": bad})
 
 
 def tools(condition, **overrides):
@@ -63,7 +65,7 @@ def tools(condition, **overrides):
 
 @pytest.mark.parametrize("tie_rule,p_tie", [("first", 0.05 + 0.9), ("random", 0.05 + 0.45)])
 def test_greedy_tool_choice_by_interest(tie_rule, p_tie):
-    L, m4, m3, m6 = tools("H-P-AMB-GTC", tool_tie_rule=tie_rule)
+    L, m4, m3, m6 = tools("H-P-AMB-GTC", tool_choice={"tie_rule": tie_rule})
     rng = np.random.default_rng(2)
     n = 20000
 
@@ -95,7 +97,7 @@ def test_global_progress_by_hand():
 
 
 def test_global_progress_in_the_learner():
-    L = Learner(SPEC, make_condition("H-P-AMB-global", {"competence_window": 10}))
+    L = Learner(SPEC, make_condition("H-P-AMB-global", {"interest_measure": {"window": 10}}))
     assert all(isinstance(mod.interest, GlobalProgress) and mod.interest.window == 10 for mod in L.modules)
     rng = np.random.default_rng(3)
     world = envs.load("planar_tools_kinematic")
@@ -110,20 +112,20 @@ def test_global_progress_in_the_learner():
 
 # --- rules from outside the package ---------------------------------------------------------
 
-def always_second(condition):
+def always_second(params):
     """A test rule: the module at position 1 (module 2 in 2D), whatever the interests."""
     def rule(learner, rng):
         return 1
     return rule
 
 
-def off_by_one(condition):
+def off_by_one(params):
     def rule(learner, rng):
         return learner.n_modules
     return rule
 
 
-def no_update(low, high, condition):
+def no_update(low, high, params):
     return object()
 
 
@@ -158,7 +160,7 @@ def test_bad_rules_are_named():
 
 
 def test_a_tool_choice_from_outside_must_pick_a_child():
-    def factory(condition):
+    def factory(params):
         def rule(learner, chooser, goal, rng):
             return chooser.children[-1] if goal[0] > 0 else chooser.children[0] + 100
         return rule
@@ -170,17 +172,48 @@ def test_a_tool_choice_from_outside_must_pick_a_child():
         L.choose_child(m4, -np.ones(2), rng)
 
 
-def test_softmax_at_another_temperature_registers_as_its_own_rule():
-    strategies.register("model_babbling", "test-softmax-1", strategies.babbling.softmax(1.0))
-    with pytest.raises(ValueError, match="already registered"):
-        strategies.register("model_babbling", "test-softmax-1", strategies.babbling.softmax(2.0))
-    L = Learner(SPEC, Condition("H-SM1", model_babbling="test-softmax-1"))
+def test_softmax_at_another_temperature_is_a_parameter():
+    L = Learner(SPEC, Condition("H-SM1", model_babbling={"rule": "softmax", "temperature": 1.0}))
     for mod, w in zip(L.modules, [1.0, 0, 0, 0, 0, 0]):
         mod.interest.interest = w
     n = 20000
     rng = np.random.default_rng(5)
     p = np.mean([L.choose_module(rng) == 0 for _ in range(n)])
     assert within([p], [math.e / (math.e + 5)], n)
+
+
+def test_a_rule_declares_its_parameters_and_gets_them_all():
+    seen = []
+
+    def factory(params):
+        seen.append(params)
+
+        def rule(learner, rng):
+            return params["module"]
+        return rule
+    strategies.register("model_babbling", "test-fixed", factory, "a fixed module",
+                        params={"module": strategies.at_least_one(1), "label": "x", "loud": False})
+    assert [(p, v.default) for p, v in strategies.get("model_babbling", "test-fixed").params.items()] == \
+        [("module", 1), ("label", "x"), ("loud", False)]
+    L = Learner(SPEC, make_condition("H-P-AMB", {"model_babbling": {"rule": "test-fixed", "module": 3}}))
+    assert seen[-1] == {"module": 3, "label": "x", "loud": False}
+    assert L.choose_module(np.random.default_rng(0)) == 3
+    for value, problem in ((0, "must be at least 1; got 0"), (2.0, "must be an integer")):
+        with pytest.raises(ValueError, match=f"'model_babbling.module' \\(model_babbling 'test-fixed'\\) {problem}"):
+            make_condition("H-P-AMB", {"model_babbling": {"rule": "test-fixed", "module": value}})
+    with pytest.raises(ValueError, match="'model_babbling.loud' .* must be true or false"):
+        make_condition("H-P-AMB", {"model_babbling": {"rule": "test-fixed", "loud": 1}})
+    with pytest.raises(ValueError, match=r"'model_babbling.modul' is not a parameter of model_babbling "
+                                         r"'test-fixed' \(its parameters: module, label, loud\)"):
+        make_condition("H-P-AMB", {"model_babbling": {"rule": "test-fixed", "modul": 2}})
+    # what a parameter may be called and default to
+    for params, problem in (({"rule": 1}, "'rule' cannot name a parameter"),
+                            ({"a-b": 1}, "a parameter name is an identifier"),
+                            ({"x": [1]}, "a parameter's default is")):
+        with pytest.raises(ValueError, match=problem):
+            strategies.register("model_babbling", "test-bad-params", factory, params=params)
+    with pytest.raises(ValueError, match="is a probability"):
+        strategies.probability(1.5)
 
 
 def test_registry_interfaces_describe_the_learner_a_rule_is_given():
@@ -201,12 +234,25 @@ def test_registry_interfaces_describe_the_learner_a_rule_is_given():
 OUTSIDE = '''"""Curiosity rules of a user, outside hacob_mj: a suite's workers import this module."""
 
 
-def least_babbled(condition):
+def least_babbled(params):
     """The module that has babbled least, ties to the first: a round robin."""
     def rule(learner, rng):
         goals = [len(mod.interest) for mod in learner.modules]
         return goals.index(min(goals))
     return rule
+
+
+def every_nth(params):
+    """Module 1 every n-th iteration, else module 2."""
+    n, count = params["n"], [0]
+
+    def rule(learner, rng):
+        count[0] += 1
+        return 0 if count[0] % n == 0 else 1
+    return rule
+
+
+every_nth.params = {"n": 2}
 '''
 
 SUITE = '''world = "planar_tools_kinematic"
@@ -215,6 +261,21 @@ trials = 2
 conditions = [{{ name = "H-P-AMB", label = "H-RR-AMB", overrides = {{ model_babbling = "{rule}" }} }},
               "H-P-AMB"]
 '''
+
+
+def test_a_rule_by_import_path_declares_its_parameters(tmp_path, monkeypatch):
+    (tmp_path / "outside_params.py").write_text(OUTSIDE)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    log = hacob_mj.run_trial("planar_tools_kinematic", "H-P-AMB", 12, 0, overrides={
+        "model_babbling": {"rule": "outside_params:every_nth", "n": 3}}).log
+    assert list(log.babbling_module[100:]) == [2, 2, 1] * 4
+    assert log.meta["config"]["model_babbling"] == "outside_params:every_nth"
+    assert log.meta["config"]["model_babbling.n"] == 3            # not its default: recorded
+    log = hacob_mj.run_trial("planar_tools_kinematic", "H-P-AMB", 4, 0,
+                             overrides={"model_babbling": "outside_params:every_nth"}).log
+    assert list(log.babbling_module[100:]) == [2, 1, 2, 1] and "model_babbling.n" not in log.meta["config"]
+    with pytest.raises(ValueError, match="'model_babbling.n' .* must be an integer"):
+        make_condition("H-P-AMB", {"model_babbling": {"rule": "outside_params:every_nth", "n": "3"}})
 
 
 def test_a_rule_from_outside_runs_in_a_two_worker_suite(tmp_path, monkeypatch, capsys):

@@ -238,9 +238,9 @@ def test_cli_refuses_a_bad_suite_before_running(tmp_path, capsys):
     from hacob_mj.cli import main
     bad = tmp_path / "bad.toml"
     bad.write_text('world = "planar_tools_kinematic"\niterations = 10\ntrials = 1\n'
-                   'conditions = [{ name = "H-RMB", overrides = { epsilon = 2 } }]\n')
+                   'conditions = [{ name = "H-P-AMB", overrides = { model_babbling = { epsilon = 2 } } }]\n')
     rc = main(["run", str(bad), "--out", str(tmp_path / "out")])
-    assert rc == 2 and f"{bad}: conditions[0].overrides.epsilon" in capsys.readouterr().err
+    assert rc == 2 and f"{bad}: conditions[0].overrides.model_babbling.epsilon" in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
 
 
@@ -250,7 +250,7 @@ REAL = '''world = "planar_tools_kinematic"
 iterations = {iterations}
 trials = {trials}
 conditions = ["F-RGB", "H-RMB", "H-P-AMB", "H-P-AMB-CTC",
-              {{ name = "H-P-AMB", label = "H-P-AMB-k5", overrides = {{ k = 5 }} }}]
+              {{ name = "H-P-AMB", label = "H-P-AMB-k5", overrides = {{ interest_measure = {{ k = 5 }} }} }}]
 '''
 
 

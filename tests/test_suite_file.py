@@ -40,7 +40,8 @@ trials = [3, 0, 11]
 conditions = [
   "F-RmB",
   { name = "H-P-AMB" },
-  { name = "H-P-AMB", label = "H-P-AMB-k5", overrides = { k = 5, epsilon = 0.2 } },
+  { name = "H-P-AMB", label = "H-P-AMB-k5", overrides = { interest_measure = { k = 5 }, model_babbling.epsilon = 0.2 } },
+  { name = "H-P-AMB", label = "H-SM-AMB-T0.05", overrides = { model_babbling = { rule = "softmax", temperature = 0.05 } } },
 ]
 ''')
     s = suite_file.load_suite(str(path))
@@ -48,7 +49,8 @@ conditions = [
     assert s.seeds == (3, 0, 11) and s.seeds_explicit
     assert [(c.label, c.name, c.overrides) for c in s.conditions] == [
         ("F-RmB", "F-RmB", {}), ("H-P-AMB", "H-P-AMB", {}),
-        ("H-P-AMB-k5", "H-P-AMB", {"k": 5, "epsilon": 0.2})]
+        ("H-P-AMB-k5", "H-P-AMB", {"interest_measure": {"k": 5}, "model_babbling": {"epsilon": 0.2}}),
+        ("H-SM-AMB-T0.05", "H-P-AMB", {"model_babbling": {"rule": "softmax", "temperature": 0.05}})]
     assert s.with_trials(2).seeds == (3, 0)
     with pytest.raises(ValueError, match="lists only 3 seeds"):
         s.with_trials(4)
@@ -85,12 +87,22 @@ def test_array_of_tables_form_and_counted_trials(tmp_path):
     (BASE + 'conditions = ["H-RMB", "H-RMB"]\n', r"conditions\[1\]\.label", "already used"),
     (BASE + 'conditions = [{ name = "H-RMB", label = "../up" }]\n', r"conditions\[0\]\.label", "folder name"),
     (BASE + 'conditions = [{ name = "H-RMB", overrides = 3 }]\n', r"conditions\[0\]\.overrides", "table"),
-    (BASE + 'conditions = [{ name = "H-RMB", overrides = { k = 5, kk = 1 } }]\n',
+    (BASE + 'conditions = [{ name = "H-RMB", overrides = { bootstrap = 5, kk = 1 } }]\n',
      r"conditions\[0\]\.overrides\.kk", "kk"),
-    (BASE + 'conditions = [{ name = "H-RMB", overrides = { epsilon = 0.1, k = "x" } }]\n',
-     r"conditions\[0\]\.overrides\.k", "integer"),
-    (BASE + 'conditions = [{ name = "H-RMB", overrides = { epsilon = 1.5 } }]\n',
-     r"conditions\[0\]\.overrides\.epsilon", "probability"),
+    (BASE + 'conditions = [{ name = "H-RMB", overrides = { interest_measure = { window = 9, k = "x" } } }]\n',
+     r"conditions\[0\]\.overrides\.interest_measure\.k", "'interest_measure.k' .*must be an integer"),
+    (BASE + 'conditions = [{ name = "H-P-AMB", overrides = { model_babbling.epsilon = 1.5 } }]\n',
+     r"conditions\[0\]\.overrides\.model_babbling\.epsilon", "probability"),
+    (BASE + 'conditions = [{ name = "H-RMB", overrides = { model_babbling = { rule = "softmax", temprature = 1.0 } } }]\n',
+     r"conditions\[0\]\.overrides\.model_babbling\.temprature",
+     r"'model_babbling.temprature' is not a parameter of model_babbling 'softmax' \(its parameters: temperature\)"),
+    (BASE + 'conditions = [{ name = "H-RMB", overrides = { model_babbling.epsilon = 0.2 } }]\n',
+     r"conditions\[0\]\.overrides\.model_babbling\.epsilon",
+     r"is not a parameter of model_babbling 'random' \(its parameters: none\)"),
+    (BASE + 'conditions = [{ name = "H-RMB", overrides = { epsilon = 0.2 } }]\n',
+     r"conditions\[0\]\.overrides\.epsilon", r"parameter of the model_babbling rule: give it as 'model_babbling.epsilon'"),
+    (BASE + 'conditions = [{ name = "H-RMB", overrides = { interest_measure = { floor = nan } } }]\n',
+     r"conditions\[0\]\.overrides\.interest_measure\.floor", "finite"),
     (BASE + 'conditions = [{ name = "H-RMB", overrides = { noise_ratio = nan } }]\n',
      r"conditions\[0\]\.overrides\.noise_ratio", "finite"),
 ])

@@ -106,7 +106,7 @@ def test_every_condition_on_both_worlds(env, iterations, condition):
 def test_cli_trial(tmp_path, capsys):
     out = tmp_path / "runs" / "trial-7.npz"
     rc = cli(["trial", "--env", KIN, "--condition", "H-P-AMB", "--iterations", "30", "--seed", "7",
-              "--out", str(out), "--set", "nn_tie_rule=first", "--set", "epsilon=0.2", "--no-progress"])
+              "--out", str(out), "--set", "nn_tie_rule=first", "--set", "model_babbling.epsilon=0.2", "--no-progress"])
     assert rc == 0 and L.is_complete(out)
     meta = L.load(out).meta
     assert meta["config"]["nn_tie_rule"] == "first" and meta["config"]["epsilon"] == 0.2
@@ -114,8 +114,11 @@ def test_cli_trial(tmp_path, capsys):
     from hacob_mj import summary_file as sfile
     assert sfile.load(tmp_path / "runs" / "trial-7.summary.npz").meta["trial"]["seed"] == 7
     rc = cli(["trial", "--env", KIN, "--condition", "H-P-AMB", "--iterations", "3",
-              "--out", str(tmp_path / "x.npz"), "--set", "k=zero", "--no-progress"])
-    assert rc == 2 and "'k' must be an integer" in capsys.readouterr().err
+              "--out", str(tmp_path / "x.npz"), "--set", "interest_measure.k=zero", "--no-progress"])
+    assert rc == 2 and "'interest_measure.k' (interest_measure 'local') must be an integer" in capsys.readouterr().err
+    rc = cli(["trial", "--env", KIN, "--condition", "H-P-AMB", "--iterations", "3", "--out", str(tmp_path / "y.npz"),
+              "--set", "model_babbling=softmax", "--set", "model_babbling.temperature=0.05", "--no-progress"])
+    assert rc == 0 and L.load(tmp_path / "y.npz").meta["config"]["model_babbling.temperature"] == 0.05
 
 
 @pytest.mark.parametrize("condition, defers", [("F-RGB", True), ("F-RGB-all", True), ("H-RMB", True),

@@ -3,10 +3,10 @@
 The hierarchy comes from ``world.spec.hierarchy``: module i's input space is produced by
 its children (the modules whose output it is), down to the motor module. A module with
 several children (``spec.tool_choice``) chooses among them. Which module babbles, which
-tool is chosen and how interest is measured are the condition's strategies
-(``hacob_mj.agent.strategies``); a rule is given this learner (what it may read of it:
-``strategies.Learner``). Nothing here depends on the 2D world: other spaces and
-dimensions reuse it.
+tool is chosen and how interest is measured are the condition's rules, registered
+strategies (``hacob_mj.agent.strategies``) built with their parameters; a rule is given
+this learner (what it may read of it: ``strategies.Learner``). Nothing here depends on
+the 2D world: other spaces and dimensions reuse it.
 
 One iteration is ``plan`` (choose a module and a goal, infer down the chain to m),
 the world's episode, then ``learn`` (the chain and the babbling module's ancestors store
@@ -43,8 +43,8 @@ class Learner:
     def __init__(self, spec: WorldSpec, condition: Condition):
         self.spec = spec
         self.condition = condition
-        self.model_babbling = strategies.build("model_babbling", condition.model_babbling, condition)
-        self.tool_choice = strategies.build("tool_choice", condition.tool_choice, condition)
+        self.model_babbling = strategies.build("model_babbling", condition.model_babbling)
+        self.tool_choice = strategies.build("tool_choice", condition.tool_choice)
         for mod in spec.hierarchy:
             for space in (mod.input, mod.output):
                 if space != MOTOR and space not in spec.spaces:
@@ -75,8 +75,8 @@ class Learner:
         c = self.condition
         babbling = len(self.modules) > 1 and not c.motor_babbling
         tools = any(len(mod.children) > 1 for mod in self.modules)
-        return ((babbling and strategies.get("model_babbling", c.model_babbling).reads_interest)
-                or (tools and strategies.get("tool_choice", c.tool_choice).reads_interest))
+        return ((babbling and strategies.get("model_babbling", c.model_babbling.name).reads_interest)
+                or (tools and strategies.get("tool_choice", c.tool_choice.name).reads_interest))
 
     def _link(self) -> None:
         mods = self.modules
@@ -155,7 +155,7 @@ class Learner:
             return 0
         k = self.model_babbling(self, rng)
         if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or not 0 <= k < n:
-            raise ValueError(f"model_babbling {self.condition.model_babbling!r} chose {k!r}; "
+            raise ValueError(f"model_babbling {self.condition.model_babbling.name!r} chose {k!r}; "
                              f"a module position is an integer in 0..{n - 1}")
         return int(k)
 
@@ -164,7 +164,7 @@ class Learner:
         tool choice."""
         j = self.tool_choice(self, mod, goal, rng)
         if isinstance(j, bool) or not isinstance(j, (int, np.integer)) or j not in mod.children:
-            raise ValueError(f"tool_choice {self.condition.tool_choice!r} chose {j!r} for module "
+            raise ValueError(f"tool_choice {self.condition.tool_choice.name!r} chose {j!r} for module "
                              f"{mod.number}; its children are at positions {list(mod.children)}")
         return int(j)
 

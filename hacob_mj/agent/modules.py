@@ -77,6 +77,5 @@ def build_module(spec: WorldSpec, mod: Module, out_slice, out_low, out_high,
     sm = SensorimotorModel(in_low, in_high, out_dim, sigma, condition.nn_tie_rule,
                            buffer=condition.nn_buffer, clip=condition.motor_storage == "clipped",
                            discrete=discrete_outputs(spec, out_slice), blocks=rest_blocks(spec, out_slice))
-    interest = strategies.build("interest_measure", condition.interest_measure, out_low, out_high,
-                                condition)
+    interest = strategies.build("interest_measure", condition.interest_measure, out_low, out_high)
     return LearningModule(mod, in_slice, out_slice, sm, interest)

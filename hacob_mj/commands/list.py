@@ -18,20 +18,21 @@ def _describe(c) -> str:
         if c.motor_babbling:
             return "flat, random motor babbling"
         return "flat, random goal babbling" + (" in the whole outcome" if c.flat_outputs == "all" else "")
-    return ", ".join(["hierarchical"] + [strategies.get(kind, getattr(c, kind)).summary
+    return ", ".join(["hierarchical"] + [strategies.get(kind, getattr(c, kind).name).summary
                                          for kind in strategies.KINDS])
 
 
 def _conditions() -> tuple[list[tuple[str, str]], str]:
-    """(name, what it is) per condition, and the overridable parameters with defaults."""
+    """(name, what it is) per condition, and the overridable fields with defaults (the
+    rules' parameters are listed with the rules)."""
     import dataclasses
-    from ..agent.conditions import CONDITIONS
+    from ..agent.conditions import CONDITIONS, KINDS
     rows = [(name, _describe(c)) for name, c in CONDITIONS.items()]
     conds = list(CONDITIONS.values())
     shared, varying = [], []
     for f in dataclasses.fields(conds[0]):
         values = {repr(getattr(c, f.name)) for c in conds}
-        if f.name == "name":
+        if f.name == "name" or f.name in KINDS:
             continue
         if len(values) == 1:
             shared.append(f"{f.name}={values.pop()}")
@@ -39,6 +40,16 @@ def _conditions() -> tuple[list[tuple[str, str]], str]:
             varying.append(f.name)
     params = ", ".join(shared) + (f"; and the choices {', '.join(varying)}" if varying else "")
     return rows, params
+
+
+def _rules(kind: str) -> str:
+    """The registered rules of ``kind``, each with its parameters' defaults."""
+    from ..agent import strategies
+    out = []
+    for name in strategies.names(kind):
+        params = strategies.get(kind, name).params
+        out.append(name + (f" ({', '.join(f'{p}={v.default!r}' for p, v in params.items())})" if params else ""))
+    return "; ".join(out)
 
 
 def _gym_environments() -> list[tuple[str, str]]:
@@ -83,8 +94,14 @@ def main(args) -> int:
     if params:
         print("  overridable parameters (defaults, the same in every condition):")
         print(textwrap.fill(params, width=100, initial_indent="    ", subsequent_indent="    "))
-    print("curiosity rules (the condition fields; hacob_mj.agent.strategies.register adds one):")
-    _table((kind, ", ".join(strategies.names(kind))) for kind in strategies.KINDS)
+    print("curiosity rules (the condition fields; hacob_mj.agent.strategies.register adds one), with their "
+          "parameters' defaults:")
+    print('    (set as model_babbling = { rule = "greedy", epsilon = 0.2 } in a suite\'s overrides, '
+          "--set model_babbling.epsilon=0.2 on hacob-mj trial)")
+    indent = " " * (2 + max([MIN_WIDTH, *(len(kind) for kind in strategies.KINDS)]) + 2)
+    _table((kind, textwrap.fill(_rules(kind), width=100, initial_indent=indent,
+                                subsequent_indent=indent)[len(indent):])
+           for kind in strategies.KINDS)
     print("suites (hacob-mj run NAME, or a path to your own .toml):")
     suites = []
     for name in suite_names():

@@ -35,7 +35,8 @@ def add_parser(sub) -> None:
     p.add_argument("--out", required=True,
                    help="the .npz to write (its .timing.json and .summary.npz go beside it)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
-                   help="override a condition field, e.g. --set nn_tie_rule=random (repeatable)")
+                   help="override a condition field, e.g. --set nn_tie_rule=random, or a parameter of "
+                        "its curiosity rule, --set model_babbling.epsilon=0.2 (repeatable)")
     p.add_argument("--overwrite", action="store_true",
                    help="replace --out (and its .timing.json and .summary.npz) if they exist (default: refuse)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")

@@ -10,7 +10,7 @@ given as a path to any TOML file. The schema (every other key is an error)::
     trials = 100                    # seeds 0..99; or an explicit list: trials = [0, 7, 12]
     conditions = [                  # by name, or a table {name, label, overrides}
         "F-RmB",
-        { name = "H-P-AMB", label = "H-P-AMB-k10", overrides = { k = 10 } },
+        { name = "H-P-AMB", label = "H-P-AMB-k10", overrides = { interest_measure = { k = 10 } } },
     ]
 
 ``label`` (default: the condition's name) names the condition's output folder and must be
@@ -18,8 +18,10 @@ unique within the suite, so one condition can appear several times with differen
 overrides (a sensitivity study). A world or a condition from outside the package is
 named by import path, ``world = "mylab.worlds:make_world"``, ``name =
 "mylab.rules:CURIOUS"`` (docs/extending.md); such a condition's label defaults to the
-part after the colon. ``overrides`` replaces named parameters of the condition
-(``make_condition`` checks them). Everything is checked before anything runs; an error is
+part after the colon. ``overrides`` replaces named fields of the condition, and a curiosity
+rule's parameters in a table under the rule's field (``model_babbling = { epsilon = 0.2 }``,
+or ``{ rule = "softmax", temperature = 0.05 }`` for another rule; ``make_condition`` checks
+them). Everything is checked before anything runs; an error is
 a ValueError (or KeyError for unknown names) naming the file and the key.
 """
 from __future__ import annotations
@@ -243,9 +245,13 @@ def parse_suite(data: dict, path: Path, *, check_condition, condition_names, wor
 
 def _check_overrides(name, overrides, where, check_condition, fail) -> None:
     """Build the condition once; on failure, find the offending key to name it."""
-    for key, value in overrides.items():
-        if isinstance(value, float) and not math.isfinite(value):
-            fail(f"{where}.{key}", f"{value!r} is not a finite number")
+    def finite(table, at):
+        for key, value in table.items():
+            if isinstance(value, dict):          # a rule's parameters
+                finite(value, f"{at}.{key}")
+            elif isinstance(value, float) and not math.isfinite(value):
+                fail(f"{at}.{key}", f"{value!r} is not a finite number")
+    finite(overrides, where)
     try:
         check_condition(name, dict(overrides))
         return
@@ -255,6 +261,15 @@ def _check_overrides(name, overrides, where, check_condition, fail) -> None:
         try:
             check_condition(name, {key: value})
         except (KeyError, ValueError, TypeError) as err:
+            if isinstance(value, dict):          # a rule's parameters: name the one at fault
+                rule = {"rule": value["rule"]} if "rule" in value else {}
+                for param, v in value.items():
+                    if param == "rule":
+                        continue
+                    try:
+                        check_condition(name, {key: {**rule, param: v}})
+                    except (KeyError, ValueError, TypeError) as narrow:
+                        fail(f"{where}.{key}.{param}", _message(narrow))
             fail(f"{where}.{key}", _message(err))
     fail(where, _message(whole))
 

@@ -1,9 +1,12 @@
-"""The registry of curiosity rules: a name per rule and kind, and the interface of each kind.
+"""The registry of curiosity rules: a name per rule and kind, the parameters each rule
+declares, and the interface of each kind.
 
-A condition names its rules by the fields of the same names (``Condition.model_babbling``,
-``.tool_choice``, ``.interest_measure``); the learner builds them through ``build``. A rule
-registered from outside the package (``register``) is a name like the built-in ones,
-checked by ``Condition`` and recorded in the trial's configuration.
+A condition holds one rule of each kind in the field of the same name
+(``Condition.model_babbling``, ``.tool_choice``, ``.interest_measure``): a ``Rule``, the
+registered name and a value for each parameter the rule declares. The learner builds the
+rules through ``build``, which gives each factory its parameters. A rule registered from
+outside the package (``register``) is a name like the built-in ones, checked by
+``Condition`` and recorded in the trial's configuration.
 
 A name ``"package.module:factory"`` is an import path: the module is imported and the
 factory registered under that name when it is first asked for. A suite's worker processes
@@ -11,12 +14,13 @@ start with only the built-in rules; an import path lets them find a rule of the 
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Callable, Protocol, Sequence, runtime_checkable
+from dataclasses import dataclass, field
+from typing import Callable, Mapping, Protocol, Sequence, runtime_checkable
 
 import numpy as np
 
 from ...imports import resolve
+from .params import Param, ParameterError, Rule, declare
 
 
 # What a rule is given. The learner (``architecture.Learner``) and its modules
@@ -26,8 +30,8 @@ from ...imports import resolve
 
 @runtime_checkable
 class InterestMeasure(Protocol):
-    """A module's goals and interest. Built by ``factory(low, high, condition)``, the
-    bounds of the module's output space."""
+    """A module's goals and interest. Built by ``factory(low, high, params)``: the bounds of
+    the module's output space, and the rule's parameters."""
 
     interest: float                        # the module's interest now (read, not written)
 
@@ -79,7 +83,7 @@ class Learner(Protocol):
 
 
 class ModelBabbling(Protocol):
-    """Which module picks the goal of an iteration. Built by ``factory(condition)``."""
+    """Which module picks the goal of an iteration. Built by ``factory(params)``."""
 
     def __call__(self, learner: "Learner", rng: np.random.Generator) -> int:
         """A position in ``learner.modules``; random draws only from ``rng``."""
@@ -87,7 +91,7 @@ class ModelBabbling(Protocol):
 
 class ToolChoice(Protocol):
     """Which child of a module reaches the goal it asks of its input space (the tool).
-    Built by ``factory(condition)``."""
+    Built by ``factory(params)``."""
 
     def __call__(self, learner: "Learner", chooser: "Module", goal: np.ndarray,
                  rng: np.random.Generator) -> int:
@@ -103,6 +107,30 @@ class Strategy:
     # whether the rule looks at module interests (model babbling, tool choice): a learner
     # none of whose rules do scores its goals late (``Learner.defers_interest``)
     reads_interest: bool = True
+    # the parameters it declares, in order: each one's default and what it accepts
+    params: Mapping[str, Param] = field(default_factory=dict)
+
+    def complete(self, rule: Rule) -> Rule:
+        """``rule`` (a Rule of this name) with every declared parameter, those it does not
+        give at their defaults, each checked; ParameterError names a parameter the rule
+        does not declare or a value it refuses."""
+        given = rule.params
+        for param in given:
+            if param not in self.params:
+                known = ", ".join(self.params) or "none"
+                problem = f"is not a parameter of {self.kind} {self.name!r} (its parameters: {known})"
+                raise ParameterError(f"{param!r} {problem}", param, problem)
+        values = {}
+        for param, spec in self.params.items():
+            if param not in given:
+                values[param] = spec.default
+                continue
+            try:
+                values[param] = spec.check(given[param])
+            except ValueError as err:
+                problem = f"({self.kind} {self.name!r}) {err}"
+                raise ParameterError(f"{param!r} {problem}", param, problem) from None
+        return Rule(self.name, **values)
 
 
 #: the kinds, each the name of the Condition field that chooses it, and its interface
@@ -122,12 +150,17 @@ def _origin(factory) -> tuple[str, str]:
 
 
 def register(kind: str, name: str, factory: Callable, summary: str = "",
-             reads_interest: bool = True) -> Callable:
+             reads_interest: bool = True, params: Mapping | None = None) -> Callable:
     """Register ``factory`` as the rule ``name`` of ``kind`` and return it. Registering the
     same factory again (a module or a notebook cell run twice) replaces it; another factory
     under a taken name is an error, so no import can change a condition silently.
     ``reads_interest=False`` promises that the rule never reads a module's interest (only
-    the learner's speed depends on it: its interests are then computed late)."""
+    the learner's speed depends on it: its interests are then computed late).
+
+    ``params``: the parameters the rule takes, name -> ``Param`` (a default and a check,
+    ``params.probability(0.1)``) or a plain default (values of its type). A condition gives
+    them under the rule (``model_babbling = { rule = "greedy", epsilon = 0.3 }``) and the
+    factory receives them all, as a dict, the ones not given at their defaults."""
     rules = _kind(kind)
     if not isinstance(name, str) or not name or name != name.strip():
         raise ValueError(f"a {kind} name must be a non-empty string without outer spaces; got {name!r}")
@@ -137,7 +170,7 @@ def register(kind: str, name: str, factory: Callable, summary: str = "",
     if old is not None and _origin(old.factory) != _origin(factory):
         where = ".".join(_origin(old.factory))
         raise ValueError(f"{kind} {name!r} is already registered (by {where}); choose another name")
-    rules[name] = Strategy(kind, name, factory, summary or name, bool(reads_interest))
+    rules[name] = Strategy(kind, name, factory, summary or name, bool(reads_interest), declare(params))
     return factory
 
 
@@ -160,18 +193,24 @@ def get(kind: str, name: str) -> Strategy:
 
 def _import(kind: str, path: str) -> None:
     """Import the factory ``path`` names (``hacob_mj.imports``, as worlds and conditions
-    named by path are) and register it under that path. ValueError, as for any bad field."""
+    named by path are) and register it under that path. ValueError, as for any bad field.
+    The factory declares its parameters as a ``params`` attribute (a dict, as for
+    ``register``), and a rule that reads no interest says so by ``reads_interest = False``."""
     try:
         factory = resolve(path, kind)
     except KeyError as err:
         raise ValueError(err.args[0]) from err
     doc = (getattr(factory, "__doc__", None) or "").strip().splitlines()
-    register(kind, path, factory, doc[0] if doc else path.partition(":")[2])
+    register(kind, path, factory, doc[0] if doc else path.partition(":")[2],
+             reads_interest=getattr(factory, "reads_interest", True), params=getattr(factory, "params", None))
 
 
-def build(kind: str, name: str, *args):
-    """The rule ``name`` of ``kind`` built from ``args`` (see the kind's interface)."""
-    rule = get(kind, name).factory(*args)
+def build(kind: str, rule: Rule, *args):
+    """The rule of ``kind`` that ``rule`` names, built from ``args`` (see the kind's
+    interface) and the rule's parameters, completed (``Strategy.complete``)."""
+    strategy = get(kind, rule.name)
+    rule = strategy.factory(*args, strategy.complete(rule).params)
+    name = strategy.name
     if kind == "interest_measure":
         missing = [a for a in ("interest", "sample", "update") if not hasattr(rule, a)]
         if missing:

@@ -9,14 +9,21 @@ from __future__ import annotations
 import numpy as np
 
 from .. import choice
+from .params import one_of, probability
 from .registry import register
+
+TIE_RULES = ("first", "random")
+QUERIES = ("tiled", "direct")
+TIE_RULE = one_of("first", TIE_RULES, "between equally good tools: the first listed in the world's "
+                                      "tool_choice (2D: module 3, stick 1, as the 2016 argmax), or uniform")
+UNIFORM = probability(0.1, "probability of a uniform choice of tool")
 
 
 class ByCompetence:
-    """The child whose stored outputs come nearest to the goal (ties by tool_tie_rule)."""
+    """The child whose stored outputs come nearest to the goal (ties by tie_rule)."""
 
-    def __init__(self, condition):
-        self.tie_rule, self.how = condition.tool_tie_rule, condition.tool_query
+    def __init__(self, params):
+        self.tie_rule, self.how = params["tie_rule"], params["query"]
 
     def query(self, learner, chooser, goal: np.ndarray) -> np.ndarray:
         """The point looked up for ``goal`` (an input of ``chooser``).
@@ -37,10 +44,10 @@ class ByCompetence:
         return kids[choice.closest(d, self.tie_rule, rng)]
 
 
-def by_curiosity(condition):
-    """CTC: uniform with probability ctc_uniform_probability, otherwise epsilon-proportional
-    (ctc_epsilon) to the children's module interests."""
-    uniform, epsilon = condition.ctc_uniform_probability, condition.ctc_epsilon
+def by_curiosity(params):
+    """CTC: uniform with probability uniform_probability, otherwise epsilon-proportional
+    to the children's module interests."""
+    uniform, epsilon = params["uniform_probability"], params["epsilon"]
 
     def rule(learner, chooser, goal, rng):
         kids = chooser.children
@@ -51,10 +58,10 @@ def by_curiosity(condition):
     return rule
 
 
-def greedy_by_interest(condition):
-    """Uniform with probability ctc_uniform_probability (0.1, as in 2016), otherwise the
-    child of highest module interest (ties by tool_tie_rule: 'first' is the 2016 argmax)."""
-    uniform, tie_rule = condition.ctc_uniform_probability, condition.tool_tie_rule
+def greedy_by_interest(params):
+    """Uniform with probability uniform_probability (0.1, as in 2016), otherwise the child
+    of highest module interest (ties by tie_rule: 'first' is the 2016 argmax)."""
+    uniform, tie_rule = params["uniform_probability"], params["tie_rule"]
 
     def rule(learner, chooser, goal, rng):
         kids = chooser.children
@@ -64,6 +71,12 @@ def greedy_by_interest(condition):
     return rule
 
 
-register("tool_choice", "competence", ByCompetence, "tool choice by competence", reads_interest=False)
-register("tool_choice", "curiosity", by_curiosity, "tool choice by curiosity")
-register("tool_choice", "interest_greedy", greedy_by_interest, "greedy tool choice by interest")
+register("tool_choice", "competence", ByCompetence, "tool choice by competence", reads_interest=False,
+         params={"tie_rule": TIE_RULE,
+                 "query": one_of("tiled", QUERIES, "the point looked up: the goal tiled over the "
+                                 "outcome and read back, as the 2016 code did, or the goal itself")})
+register("tool_choice", "curiosity", by_curiosity, "tool choice by curiosity",
+         params={"uniform_probability": UNIFORM,
+                 "epsilon": probability(0.1, "probability of a uniform choice within the choice by interest")})
+register("tool_choice", "interest_greedy", greedy_by_interest, "greedy tool choice by interest",
+         params={"uniform_probability": UNIFORM, "tie_rule": TIE_RULE})
