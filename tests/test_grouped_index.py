@@ -19,10 +19,12 @@ def gripper_like(rng, n, dim, discrete):
 
 
 @pytest.mark.parametrize("dim,discrete", [(9, [6, 7, 8]), (15, [6, 7, 8]), (4, [0]), (3, [0, 1, 2])])
-def test_nearest_matches_brute_force_while_growing(dim, discrete):
+@pytest.mark.parametrize("compiled", [True, False])     # the compiled filter and exact choice, or numpy's
+def test_nearest_matches_brute_force_while_growing(dim, discrete, compiled):
     rng = np.random.default_rng(dim + len(discrete))
     data = gripper_like(rng, 2000, dim, discrete)
-    index = GroupedIndex(dim, discrete, capacity=4)
+    index = GroupedIndex(dim, discrete, capacity=4, compiled=compiled)
+    assert index._compiled_exact == compiled
     ties = 0
     for i, p in enumerate(data):
         index.add(p)
@@ -48,23 +50,31 @@ def test_ties_across_groups_are_all_returned():
     assert ids.tolist() == [0, 1, 3] and d == 1.0
 
 
-def test_far_groups_are_skipped():
+@pytest.mark.parametrize("compiled", [True, False])
+def test_far_groups_are_skipped(compiled, monkeypatch):
+    from hacob_mj.compiled import kernels
     rng = np.random.default_rng(0)
-    index = GroupedIndex(4, [3])
+    index = GroupedIndex(4, [3], compiled=compiled)
     for g in (-1.0, 1.0):
         for p in rng.uniform(-1, 1, (500, 3)):
             index.add([*p, g])
     scanned = []
-    original = np.einsum
+    if compiled:                                       # the group scan's kernel
+        fast = kernels("hacob_mj.agent.nn_index")
+        original = fast._filter_min
 
-    def counting(spec, a, b):
-        scanned.append(b.shape[1])
-        return original(spec, a, b)
-    np.einsum = counting
-    try:
-        index.nearest([0.0, 0.0, 0.0, 1.0])
-    finally:
-        np.einsum = original
+        def counting(pt, sq, n, x, approx):
+            scanned.append(n)
+            return original(pt, sq, n, x, approx)
+        monkeypatch.setattr(fast, "_filter_min", counting)
+    else:                                              # numpy's
+        original = np.einsum
+
+        def counting(spec, a, b):
+            scanned.append(b.shape[1])
+            return original(spec, a, b)
+        monkeypatch.setattr(np, "einsum", counting)
+    index.nearest([0.0, 0.0, 0.0, 1.0])
     assert scanned == [500]                            # the -1 group (c = 4) was not scanned
 
 
@@ -87,10 +97,11 @@ def flat_like(rng, n):
     return data
 
 
-def test_objects_at_rest_grouped_apart_with_the_brute_force_answers():
+@pytest.mark.parametrize("compiled", [True, False])
+def test_objects_at_rest_grouped_apart_with_the_brute_force_answers(compiled):
     rng = np.random.default_rng(11)
     data = flat_like(rng, 2500)
-    index = GroupedIndex(15, [6, 7, 8], capacity=4, blocks=[range(6), range(9, 15)])
+    index = GroupedIndex(15, [6, 7, 8], capacity=4, blocks=[range(6), range(9, 15)], compiled=compiled)
     for i, p in enumerate(data):
         index.add(p)
         if i % 37 == 0 or i > 2400:

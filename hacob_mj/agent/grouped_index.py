@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..compiled import compiled_in_use, kernels
 from .nn_index import _EPS32, _REL, StoredPoints
 
 
@@ -36,6 +37,7 @@ class _Group:
         self.ids = np.empty(64, dtype=np.intp)
         self.pt = np.empty((len(scanned), 64), dtype=np.float32)
         self.sq = np.empty(64, dtype=np.float32)
+        self.approx = np.empty(64, dtype=np.float32)     # the compiled scan's scratch
         self.n = 0
 
     def add(self, i: int, x: np.ndarray) -> None:
@@ -44,6 +46,7 @@ class _Group:
             self.ids = np.concatenate([self.ids, np.empty_like(self.ids)])
             self.pt = np.concatenate([self.pt, np.empty_like(self.pt)], axis=1)
             self.sq = np.concatenate([self.sq, np.empty_like(self.sq)])
+            self.approx = np.empty_like(self.sq)
         x32 = x[self.scanned].astype(np.float32)
         self.ids[n] = i
         self.pt[:, n] = x32
@@ -56,7 +59,7 @@ class GroupedIndex(StoredPoints):
     exact values at the coordinates ``discrete`` (any values work; few distinct ones are
     what makes it fast) and by whether each of ``blocks`` holds its reference values."""
 
-    def __init__(self, dim: int, discrete, capacity: int = 1024, blocks=()):
+    def __init__(self, dim: int, discrete, capacity: int = 1024, blocks=(), compiled: bool | None = None):
         discrete = sorted({int(j) for j in discrete})
         blocks = [sorted({int(j) for j in block}) for block in blocks]
         used = discrete + [j for block in blocks for j in block]
@@ -71,6 +74,10 @@ class GroupedIndex(StoredPoints):
         self._sq_max = 0.0                      # max |p_continuous|^2, for the margin
         self._groups: dict[bytes, _Group] = {}
         self._order: list[_Group] = []
+        # compiled (by default where the kernels are): each group's filter and the exact
+        # choice run as kernels (hacob_mj.agent.nn_index), with twice the margin for the
+        # filter's other order of its float32 sums
+        self._compiled_exact = compiled_in_use("hacob_mj.agent.nn_index") if compiled is None else bool(compiled)
         self._values = np.empty((0, dim))      # per group: its values at its fixed coordinates, else 0
         self._fixed = np.empty((0, dim))       # per group: 1 at its fixed coordinates, else 0
 
@@ -106,11 +113,13 @@ class GroupedIndex(StoredPoints):
         xc = x[self.continuous]
         # the float32 error of any group's scan, as in ExactIndex._filter (a group scans
         # some of the continuous coordinates); 8x that as margin
-        bound = 8.0 * (len(self.continuous) + 7) * _EPS32 * (np.sqrt(self._sq_max) + np.sqrt(float(xc @ xc))) ** 2
+        factor = 16.0 if self._compiled_exact else 8.0
+        bound = factor * (len(self.continuous) + 7) * _EPS32 * (np.sqrt(self._sq_max) + np.sqrt(float(xc @ xc))) ** 2
         diff = (x - self._values) * self._fixed
         lower = np.add.reduce(diff * diff, axis=1)          # c_g: no point of g is nearer
         best = np.inf                                        # the least full distance, estimated
         scanned = []
+        fast = kernels("hacob_mj.agent.nn_index") if self._compiled_exact else None
         for g in np.argsort(lower, kind="stable"):
             c = float(lower[g])
             if c > best + 2.0 * bound + _REL * best:
@@ -118,11 +127,15 @@ class GroupedIndex(StoredPoints):
             group = self._order[g]
             xs = x[group.scanned]
             k = group.n
-            approx = np.einsum("j,ji->i", xs.astype(np.float32), group.pt[:, :k])   # |p|^2 - 2 p.x
-            approx *= -2.0
-            approx += group.sq[:k]
+            if self._compiled_exact:
+                low = fast._filter_min(group.pt, group.sq, k, xs, group.approx)
+                approx = group.approx[:k]
+            else:
+                approx = np.einsum("j,ji->i", xs.astype(np.float32), group.pt[:, :k])   # |p|^2 - 2 p.x
+                approx *= -2.0
+                approx += group.sq[:k]
+                low = approx.min()
             offset = float(xs @ xs) + c
-            low = approx.min()
             m = float(low) + offset
             if m < best:
                 best = m

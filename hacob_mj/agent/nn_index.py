@@ -90,6 +90,11 @@ class StoredPoints:
             return np.empty(0, dtype=np.intp), float("inf")
         x = np.asarray(x, dtype=float)
         cand = self._candidates(x, 1)
+        if getattr(self, "_compiled_exact", False):
+            cand = np.ascontiguousarray(cand, dtype=np.int64)
+            ids, dmin = np.empty(cand.shape[0], dtype=np.int64), np.empty(1)
+            count = kernels(__name__)._exact_nearest(self._p, cand, x, ids, dmin)
+            return ids[:count], float(dmin[0])
         d = sqdist(self._p[cand], x)
         dmin = d.min()
         ids = cand[d == dmin]
@@ -119,6 +124,7 @@ class ExactIndex(StoredPoints):
         use = compiled_in_use(__name__) if compiled is None else bool(compiled)
         self._compiled = self.use_tree and use
         self._compiled_scan = not self.use_tree and use
+        self._compiled_exact = use
         self._approx: np.ndarray | None = None       # the compiled scan's float32 scratch
         self._ktrees = [_empty_tree(self.dim), _empty_tree(self.dim)]
 
@@ -505,4 +511,35 @@ def _scan_knn(pt, sq, p, n, x, sq_max, k, approx, out) -> int:
             count = _offer(dist, ids, count, k, _sqdist_one(p, i, x), i)
     for j in range(count):
         out[j] = ids[j]
+    return count
+
+
+@kernel("f8(f4[:, :], f4[:], i8, f8[:], f4[:])")
+def _filter_min(pt, sq, n, x, approx) -> float:
+    """``_scan_filter`` into approx[:n], and its least value (inf when n = 0)."""
+    _scan_filter(pt, sq, n, x, approx)
+    low = np.inf
+    for i in range(n):
+        low = min(low, np.float64(approx[i]))
+    return low
+
+
+@kernel("i8(f8[:, :], i8[:], f8[:], i8[:], f8[:])")
+def _exact_nearest(p, cand, x, ids, dmin) -> int:
+    """Among the rows ``cand`` of p, those at the exact minimum of ``sqdist`` to x, ascending
+    and distinct, into ids; that minimum into dmin[0]. Returns how many."""
+    best, count = np.inf, 0
+    for c in range(cand.shape[0]):
+        i = cand[c]
+        d = _sqdist_one(p, i, x)
+        if d < best:
+            best, count = d, 0
+        if d == best:
+            ids[count] = i
+            count += 1
+    if count > 1:
+        distinct = np.unique(ids[:count])
+        count = distinct.shape[0]
+        ids[:count] = distinct
+    dmin[0] = best
     return count
