@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from hacob_mj import cli
-from hacob_mj.analysis import analyze
+from hacob_mj.analysis.report import analyze
 from hacob_mj.analysis.synthetic import synthetic_log, waves_codes
 
 CONDITIONS = ("F-RmB", "F-RGB", "H-RMB", "H-P-AMB", "H-GR-AMB", "H-P-AMB-CTC")

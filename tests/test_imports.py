@@ -92,7 +92,7 @@ def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
 #: analysis's ``__init__`` imports its report lazily (``analyze``), the report reaches
 #: trial_summary (through trial_measures), and trial_summary imports analysis modules, which
 #: runs that ``__init__``: hacob_mj/analysis/ is to cut it (re-export ``analyze`` no more, say).
-KNOWN_CYCLE_EDGES = {("hacob_mj.analysis", "hacob_mj.analysis.report"): "hacob_mj/analysis/__init__.py, analyze"}
+KNOWN_CYCLE_EDGES: dict = {}     # (module, imported): where; none today
 
 
 def test_no_import_cycles():

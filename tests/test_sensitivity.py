@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from hacob_mj.agent.conditions import make_condition
-from hacob_mj.analysis import analyze
+from hacob_mj.analysis.report import analyze
 from hacob_mj.analysis.sensitivity import load, table, variant
 from hacob_mj.analysis.synthetic import synthetic_log, waves_codes
 from hacob_mj.experiment.suite_file import load_suite

@@ -131,7 +131,7 @@ def _without_inputs(report):
 
 
 def test_the_report_from_summaries_alone_is_the_report_from_trial_files(tmp_path, capsys):
-    from hacob_mj.analysis import analyze
+    from hacob_mj.analysis.report import analyze
     trials = write_trials(tmp_path / "trials")
     assert cli.main(["summarize", str(trials), "--out", str(tmp_path / "sums"), "--no-progress"]) == 0
     assert "12 summaries written from trial files, 0 copied, 0 already up to date" in capsys.readouterr().out

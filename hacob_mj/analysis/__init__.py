@@ -5,7 +5,10 @@ made by hacob_mj/trial_summary.py from this package's per-trial measures (behavi
 changes, exploration, tool choices, interests), and its file is hacob_mj/summary_file.py.
 Trial logs, summaries and run folders are read through those modules, trial_log.py and
 run_folder.py, never through ``hacob_mj.experiment``, which writes them. Every measure
-reads the world's layout from its ``WorldSpec``, never from hard-coded indices.
+reads the world's layout from its ``WorldSpec``, never from hard-coded indices. The report
+is ``hacob_mj.analysis.report.analyze`` (not imported here: it loads matplotlib, and it
+reads summaries, which trial_summary.py makes from this package: importing it here would
+close a cycle).
 """
 from .abrupt import abrupt_changes, trial_abrupt_changes
 from .behaviour import CATEGORIES, behaviour, behaviour_curves, late_percentages
@@ -16,12 +19,6 @@ from .waves import criteria as waves_criteria
 from .waves import overlapping_waves
 
 
-def analyze(run_dir, out=None, skip_bad: bool = False, sensitivity=None) -> dict:
-    """See ``hacob_mj.analysis.report.analyze`` (imported lazily: it loads matplotlib)."""
-    from .report import analyze as _analyze
-    return _analyze(run_dir, out, skip_bad=skip_bad, sensitivity=sensitivity)
-
-
-__all__ = ["CATEGORIES", "abrupt_changes", "analyze", "behaviour", "behaviour_curves", "exploration",
+__all__ = ["CATEGORIES", "abrupt_changes", "behaviour", "behaviour_curves", "exploration",
            "exploration_curves", "grid_cells", "interests_over_time", "late_percentages", "mann_whitney",
            "overlapping_waves", "stars", "tool_choice_map", "trial_abrupt_changes", "waves_criteria"]
