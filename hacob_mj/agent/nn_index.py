@@ -233,7 +233,7 @@ class ExactIndex(StoredPoints):
     def nearest(self, x) -> tuple[np.ndarray, float]:
         if not self._compiled_scan or self._n == 0:
             return super().nearest(x)
-        x = np.asarray(x, dtype=float)
+        x = np.ascontiguousarray(x, dtype=float)
         approx, dmin = self._scan_ready(), np.empty(1)
         count = kernels(__name__)._scan_nearest(self._pt, self._sq, self._p, self._n, x, self._sq_max,
                                                 approx, self._tied_ids, dmin)
@@ -246,6 +246,7 @@ class ExactIndex(StoredPoints):
         x = np.asarray(x, dtype=float)
         k = min(int(k), self._n)
         if self._compiled_scan:
+            x = np.ascontiguousarray(x)
             out, approx = np.empty(k, dtype=np.int64), self._scan_ready()
             kernels(__name__)._scan_knn(self._pt, self._sq, self._p, self._n, x, self._sq_max, k, approx, out)
             return out
@@ -449,6 +450,8 @@ def _build_tree(p: np.ndarray, first: int, stop: int):
 # ``_filter`` and the exact choice after it in one pass each: the float32 filter summed
 # coordinate by coordinate from |p|^2 (another order of the same float32 terms than the
 # einsum's; the margin is doubled for it), then the exact ``sqdist`` of the candidates.
+# Their arrays are C-contiguous (``::1``), which lets the compiler vectorise the filter's
+# loop; the compiled functions do not check it: the callers pass such arrays.
 
 @kernel
 def _scan_filter(pt, sq, n, x, approx) -> None:
@@ -471,7 +474,7 @@ def _scan_margin(ref, x, sq_max) -> float:
     return ref + 2.0 * bound + _REL * max(ref + xx, 0.0)
 
 
-@kernel("i8(f4[:, :], f4[:], f8[:, :], i8, f8[:], f8, f4[:], i8[:], f8[:])")
+@kernel("i8(f4[:, ::1], f4[::1], f8[:, ::1], i8, f8[::1], f8, f4[::1], i8[::1], f8[::1])")
 def _scan_nearest(pt, sq, p, n, x, sq_max, approx, ids, dmin) -> int:
     """Every row of p[:n] at the exact minimum of ``sqdist`` to x, ascending, into ids;
     that minimum into dmin[0]. Returns how many."""
@@ -493,7 +496,7 @@ def _scan_nearest(pt, sq, p, n, x, sq_max, approx, ids, dmin) -> int:
     return count
 
 
-@kernel("i8(f4[:, :], f4[:], f8[:, :], i8, f8[:], f8, i8, f4[:], i8[:])")
+@kernel("i8(f4[:, ::1], f4[::1], f8[:, ::1], i8, f8[::1], f8, i8, f4[::1], i8[::1])")
 def _scan_knn(pt, sq, p, n, x, sq_max, k, approx, out) -> int:
     """The k nearest rows of p[:n] to x by (exact distance, id) into out. Returns
     min(k, n)."""
@@ -514,7 +517,7 @@ def _scan_knn(pt, sq, p, n, x, sq_max, k, approx, out) -> int:
     return count
 
 
-@kernel("f8(f4[:, :], f4[:], i8, f8[:], f4[:])")
+@kernel("f8(f4[:, ::1], f4[::1], i8, f8[::1], f4[::1])")
 def _filter_min(pt, sq, n, x, approx) -> float:
     """``_scan_filter`` into approx[:n], and its least value (inf when n = 0)."""
     _scan_filter(pt, sq, n, x, approx)
