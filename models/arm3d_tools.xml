@@ -20,11 +20,44 @@
   arm3d_mujoco): grasp1/grasp2 hold a stick at the gripper, magnet1/magnet2 the ball on a
   magnet.
 
-  Physics as in planar_tools.xml (see there why): h = 0.04 / 3 s, 3 substeps per control
-  step (0.04 s, the DMP dt), Euler with explicit gains, deadbeat servos kp = A / h^2,
-  kv = A / h with armature A (1 per arm joint, 0.01 per finger) and light links, deadbeat
-  welds (solref -1/h^2 -1/h), checked at load (hacob_mj/envs/deadbeat.py). The free bodies get explicit, isotropic inertias so that
-  the rotation about a stick's own axis is not nearly massless.
+  Physics as in planar_tools.xml (see there why: Euler with explicit gains, deadbeat
+  servos kp = A / h^2, kv = A / h with armature A, light links, deadbeat welds solref
+  -1/h^2 -1/h, checked at load by hacob_mj/envs/deadbeat.py), but with a smaller timestep
+  and a ramp of the joint targets, because a held stick here turns about axes that do
+  not commute:
+  - h = 0.04 / 12 s = 1/300 s, 12 substeps per control step (0.04 s, the DMP dt;
+    custom numeric hacob_substeps); servos kp = 90 000, kv = 300 for the arm's armature
+    1, kp = 900, kv = 3 for the fingers' 0.01; welds solref = -90000 -300.
+  - hacob_ramp_substeps = 10 (hacob_mj/envs/mujoco_world.py applies it): each arm joint's
+    target moves linearly from the last control step's command to this one over
+    substeps 1-10 and holds it for substeps 11 (the deadbeat servo stops the arm there)
+    and 12 (with nothing moving, the welds put a held stick and a caught ball back on
+    the hand's pose before the rules and the outcome read them); the gripper's command
+    stays a step (its sign is the gripper state). Each control step still ends on its
+    command: the hand is where the commands put it, as with 3 substeps.
+  Why: a deadbeat servo reaches any target in one substep, so without a ramp the hand
+  turns a whole control step's way within one physics step. A stick welded to it is a
+  free body, integrated as one rotation about one axis per step, while the hand turns
+  about z (yaw) and about its own turning y axis (pitch), which do not commute; the weld's
+  correction (its reference acceleration includes the velocity-product term J'(q) qdot)
+  then overshoots, and past about 0.9 rad of hand turn per physics step the stick's spin
+  grows without bound until MuJoCo stops (mjWARN_BADQACC at a stick's rotational dof).
+  In the plane every joint turns about z, the turns commute and the stick's hinge follows
+  the hand exactly: planar_tools.xml keeps 3 substeps without a ramp. With 3 substeps
+  and no ramp this world failed (a stick held through a sustained turn of 1.5 rad per
+  control step diverged; the default DMP, forestier2017, turns the hand by up to 3.6
+  rad per control step, pydmps2014 and explauto2016 by up to 2.1). Measured: the fastest
+  turn of the hand while a stick can be held (control steps 2-49, 200 000 random motor
+  vectors) is 3.6 rad per control step (forestier2017), and at most 4.31 rad from each
+  joint's fastest change (1.362 rad per step: sqrt(1.362^2 + (3 x 1.362)^2)); over 10
+  ramp substeps that is 0.36 (0.43) rad per physics step, under half the divergence.
+  A stick held through a sustained turn ends each control step within 4e-5 of the
+  rules' pose at 0.43 rad per physics step, 4e-4 at 0.54 (1.5 times the fastest rate:
+  tests/test_arm3d.py checks 1e-3), 1e-2 at 0.65, 0.3 at 0.8. The cost: 12 physics
+  steps per control step where 3 sufficed before (an episode takes about 3.4 times as
+  long).
+  The free bodies get explicit, isotropic inertias so that the rotation about a stick's
+  own axis is not nearly massless.
   The same speed flags and constraint switching as planar_tools.xml.
   No contacts (the reference has none; the arm may pass through the table) and no gravity:
   the rules say a released stick stays where it is and the ball stays where it is until a
@@ -33,12 +66,13 @@
 <mujoco model="arm3d_tools">
   <compiler angle="radian" autolimits="true"/>
 
-  <option timestep="0.013333333333333334" gravity="0 0 0" integrator="Euler">
+  <option timestep="0.0033333333333333335" gravity="0 0 0" integrator="Euler">
     <flag contact="disable" frictionloss="disable" gravity="disable" spring="disable" island="disable" warmstart="disable" damper="disable" eulerdamp="disable" refsafe="disable" sensor="disable" sleep="enable"/>
   </option>
 
   <custom>
-    <numeric name="hacob_substeps" data="3"/>
+    <numeric name="hacob_substeps" data="12"/>
+    <numeric name="hacob_ramp_substeps" data="10"/>
   </custom>
 
   <visual>
@@ -66,7 +100,7 @@
   <default>
     <geom contype="0" conaffinity="0" group="1"/>
     <site group="3" rgba="1 0 1 0.5"/>
-    <equality solref="-5625 -75" solimp="0.9999 0.9999 0.001 0.5 2"/>
+    <equality solref="-90000 -300" solimp="0.9999 0.9999 0.001 0.5 2"/>
     <default class="yaw">
       <joint type="hinge" axis="0 0 1" armature="1" limited="false"/>
     </default>
@@ -75,7 +109,7 @@
     </default>
     <default class="arm_servo">
       <general ctrlrange="-1 1" ctrllimited="true" biastype="affine"
-               gainprm="17671.458676442588" biasprm="0 -5625 -75"/>
+               gainprm="282743.33882308134" biasprm="0 -90000 -300"/>
     </default>
     <default class="finger">
       <joint type="slide" armature="0.01" limited="false"/>
@@ -83,7 +117,7 @@
     </default>
     <default class="finger_servo">
       <general ctrlrange="-1 1" ctrllimited="true" biastype="affine"
-               gainprm="1.125" biasprm="1.125 -56.25 -0.75"/>
+               gainprm="18" biasprm="18 -900 -3"/>
     </default>
     <default class="box">
       <geom type="box" size="0.1 0.1 0.1" material="box"/>

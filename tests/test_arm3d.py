@@ -284,3 +284,150 @@ def test_suite_arm3d_runs_the_six_conditions_on_this_world():
     suite = load_suite("arm3d")
     assert suite.world == "arm3d_tools" and suite.iterations == 30000
     assert [c.name for c in suite.conditions] == ["F-RmB", "F-RGB", "H-RMB", "H-P-AMB", "H-GR-AMB", "H-P-AMB-CTC"]
+
+
+# ---------------------------------------------------------------- held sticks in fast turns
+# The motor vector that made run_trial("arm3d_tools", "F-RmB", 800, 3) fail (its episode
+# 167) when the world took 3 substeps of 1/75 s without a ramp: stick 2 grasped at step
+# 24, then the hand turned 1.96 rad in one physics step and the stick's spin diverged
+# (mjWARN_BADQACC at dof 15, stick 2's first rotational dof). models/arm3d_tools.xml says
+# why and what changed.
+FAST_TURN_M = np.array([
+    -0.9238235734536546, 0.7764700193966347, 0.9184199481144202, -0.4350086603992229, 0.7346634248783259,
+    -0.08017810372706724, 0.10054243764779125, -0.14704995956106148, 0.7973997915496127,
+    -0.35500029242654696, 0.8433366288769897, -0.3284927337826784, -0.4994620688365887,
+    0.9906043534141211, -0.8186089172042073])
+
+
+def retimed(substeps: int, ramp: int | None) -> str:
+    """The shipped MJCF with another number of substeps and ramp substeps (None: no ramp),
+    every gain that depends on the timestep following it (deadbeat.check_model)."""
+    import math
+    import re
+    from hacob_mj.paths import model_path
+    h = 0.04 / substeps
+    text = model_path("arm3d_tools.xml").read_text()
+    kp, kf = 1.0 / h ** 2, 0.01 / h ** 2
+    for pattern, value in (
+            (r'timestep="[^"]+"', f'timestep="{h!r}"'),
+            (r'name="hacob_substeps" data="\d+"', f'name="hacob_substeps" data="{substeps}"'),
+            (r'<equality solref="[^"]+"', f'<equality solref="{-kp!r} {-1 / h!r}"'),
+            (r'gainprm="[^"]+" biasprm="0 [^"]+"', f'gainprm="{math.pi * kp!r}" biasprm="0 {-kp!r} {-1 / h!r}"'),
+            (r'gainprm="[^"]+" biasprm="[^"]+ -[^"]+ -[^"]+"/>\n    </default>\n    <default class="box">',
+             f'gainprm="{0.02 * kf!r}" biasprm="{0.02 * kf!r} {-kf!r} {-0.01 / h!r}"/>\n    </default>\n'
+             '    <default class="box">')):
+        text, n = re.subn(pattern, value, text)
+        assert n == 1, pattern
+    ramp_line = re.compile(r'\n    <numeric name="hacob_ramp_substeps" data="\d+"/>')
+    assert len(ramp_line.findall(text)) == 1
+    text = ramp_line.sub("" if ramp is None else f'\n    <numeric name="hacob_ramp_substeps" data="{ramp}"/>', text)
+    return text
+
+
+def world_from(text: str, tmp_path) -> MujocoArm3DWorld:
+    path = tmp_path / "arm3d_retimed.xml"
+    path.write_text(text)
+    return MujocoArm3DWorld(xml_path=path)
+
+
+def held_error(rec, stick: int) -> float:
+    """The largest distance, over the steps stick ``stick`` is held, between its magnet and
+    where the rules put it: the hand + its length along the last segment."""
+    held = rec["held"][:, stick]
+    assert held.any()
+    want = rec["hand"][held] + A.STICKS[stick][0] * rec["hand_axis"][held]
+    return float(np.linalg.norm(rec["magnets"][held, stick] - want, axis=1).max())
+
+
+def test_fast_turn_with_a_held_stick_stays_on_the_hand(world):
+    rec = world.run_episode(FAST_TURN_M)            # the old world raised SimulationError here
+    assert rec["held"][24:, 1].all() and not rec["held"][:24].any() and not rec["held"][:, 0].any()
+    assert held_error(rec, 1) < 1e-4
+    assert np.isfinite(rec["qpos"]).all()
+    np.testing.assert_array_equal(world.execute(FAST_TURN_M), rec["outcome"])
+    # the outcome is the episode's own: a fresh world, or one that ran other episodes first,
+    # gives the same bits
+    world.execute_batch(np.random.default_rng(4).uniform(-1, 1, (5, 15)))
+    np.testing.assert_array_equal(MujocoArm3DWorld().execute(FAST_TURN_M), world.execute(FAST_TURN_M))
+
+
+def test_the_old_timing_diverged_on_that_turn(tmp_path):
+    """3 substeps without a ramp (the world before the fix), else the same MJCF: the
+    stick's rotation blows up, and the error names the episode and the warning."""
+    old = world_from(retimed(3, None), tmp_path)
+    assert old.substeps == 3 and old.ramp_substeps is None
+    with pytest.raises(envs.base.SimulationError, match="mjWARN_BADQACC") as err:
+        old.execute(FAST_TURN_M)
+    dof = int(str(err.value).split("last info ")[1].split(")")[0])
+    assert dof in old.rules.stick_dofs[1][3:]             # a rotational dof of stick 2
+    mujoco.mj_resetData(old.model, old.data)
+
+
+def test_the_trial_that_diverged_runs():
+    # F-RmB seed 3 met FAST_TURN_M at episode 167 (of 100 bootstrap + 800; 200 cover it)
+    log = run_trial("arm3d_tools", "F-RmB", 100, 3).log
+    assert log.s.shape == (200, 35) and np.isfinite(log.s).all()
+
+
+def turn_commands(stick: int, per_step: float, pitch_share: float) -> np.ndarray:
+    """Grasp ``stick`` at step 12, then from step 14 on turn the hand by ``per_step`` rad per
+    control step, split between the yaw and the summed pitch (``pitch_share`` of it, as
+    the ratio of the two rates), each joint bouncing back off the command range."""
+    at = ik(handle(stick) + [0, 0, 0.05], 2.5)
+    cmd = script([(8, at, 1.0), (12, at, -1.0), (13, at, -1.0)])
+    yaw, pitch = per_step * np.array([1.0, pitch_share]) / np.hypot(1.0, pitch_share)
+    step = np.array([yaw, pitch / 3, pitch / 3, pitch / 3]) / np.pi
+    q = cmd[13, :4].copy()
+    for t in range(14, N_STEPS):
+        turned = np.abs(q + step) > 1.0
+        step[turned] = -step[turned]
+        q = q + step
+        cmd[t, :4] = q
+    return np.clip(cmd, -1.0, 1.0)
+
+
+@pytest.mark.parametrize("stick", [0, 1])
+def test_held_stick_follows_a_sustained_turn_faster_than_any_dmp(world, stick):
+    """1.5 times the fastest turn the DMPs give while a stick can be held (3.6 rad per
+    control step, ``hand_turns``): the stick ends every control step on the hand."""
+    for share in (0.0, 1.0, 3.0):
+        rec = world.run_commands(turn_commands(stick, 1.5 * 3.6, share))
+        assert rec["held"][14:, stick].all()
+        assert held_error(rec, stick) < 1e-3, share
+
+
+def test_the_ramp_spreads_the_fastest_dmp_turn():
+    """The MJCF's ramp keeps the hand's turn per physics step under 0.45 rad (half of
+    where a held stick diverges, about 0.9): for the fastest turn of 20 000 random motor
+    vectors and for the bound from each joint's fastest change (a stick can be held
+    from step 2 on)."""
+    from hacob_mj.dmp import checked_commands, dmp_set
+    from hacob_mj.envs.arm3d_mujoco import hand_turns
+    w = envs.load("arm3d_tools")
+    ramp = w.ramp_substeps
+    assert (w.substeps, ramp) == (12, 10) and w.substeps * w.model.opt.timestep == pytest.approx(0.04)
+    M = np.random.default_rng(11).uniform(-1, 1, (20000, 15))
+    for dmp in ("forestier2017", "pydmps2014", "explauto2016"):
+        assert hand_turns(M, dmp).max() / ramp < 0.45
+        q = np.pi * checked_commands(M, 5, dmp=dmp_set(dmp))[:, :, :4]
+        fastest = np.abs(np.diff(q, axis=1)[:, 1:]).max()     # control steps 2-49
+        assert np.hypot(fastest, 3 * fastest) / ramp < 0.45
+
+
+def test_joint_targets_ramp_then_hold_the_command(world):
+    cmd = world.actuator_commands(FAST_TURN_M[None])[0]
+    world._fill_controls(cmd)
+    rows = world._commands_by_step                     # (50, 12, nu)
+    joints = world._ramp_act
+    assert joints.tolist() == [0, 1, 2, 3]             # the arm's hinges; not the fingers
+    w = np.arange(1, 11) / 10
+    for t in (0, 24, 25):
+        before = cmd[t - 1, joints] if t else np.zeros(4)
+        np.testing.assert_allclose(rows[t, :10, joints].T, (1 - w)[:, None] * before + w[:, None] * cmd[t, joints],
+                                   atol=1e-15)
+        np.testing.assert_array_equal(rows[t, 9:, joints].T, np.broadcast_to(cmd[t, joints], (3, 4)))
+        np.testing.assert_array_equal(rows[t, :, 4:], np.broadcast_to(cmd[t, 4:], (12, 2)))
+    # the hand ends every control step on its command (the servo stops it in substep 11)
+    rec = world.run_commands(world.commands(FAST_TURN_M))
+    np.testing.assert_allclose(rec["qpos"][:, :4] / np.pi, world.commands(FAST_TURN_M)[:, :4], atol=1e-6)
+    assert envs.load("planar_tools").ramp_substeps is None     # the planar world: no ramp

@@ -7,6 +7,11 @@ gripper sets its whole pose (``FreeStickRules``). The 35 outcome values, read fr
 simulation, are laid out by ``arm3d_spec.LAYOUT``: hand x, y, z and gripper state at the
 three sample steps, each magnet's x, y, z at them, the ball's final x, y, z, box and
 distance.
+
+The MJCF ramps the joint targets across the substeps of a control step and ends each
+step at rest on its command (``hacob_ramp_substeps``, models/arm3d_tools.xml says why: a
+held stick follows a hand turning about axes that do not commute); ``hand_turns``
+measures the turns that ramp has to spread.
 """
 from __future__ import annotations
 
@@ -28,6 +33,19 @@ ACTUATOR_COMMANDS = {"joint1": 0, "joint2": 1, "joint3": 2, "joint4": 3, "grippe
 
 # the planar names (the MJCF uses the same ones), with the 3-D thresholds
 ARM3D_RULES = replace(PLANAR_RULES, grasp_radius=A.GRASP_RADIUS, magnet_radius=A.MAGNET_RADIUS)
+
+
+def hand_turns(M: np.ndarray, dmp: str = DEFAULT_DMP, first_step: int = 2) -> np.ndarray:
+    """Per episode of motor parameters M (n, 15), the largest angle (rad) the last segment
+    turns through in one control step from ``first_step`` on (2: the first step a held
+    stick moves in), along the joint paths the ramp produces: the yaw rate about z and
+    the summed pitch rate about the turning y axis are orthogonal, so the path's length
+    is hypot(yaw change, summed pitch change). How the MJCF's timestep and ramp were
+    sized (models/arm3d_tools.xml): the ramp spreads it over its substeps."""
+    from ..dmp import checked_commands, dmp_set
+    q = np.pi * checked_commands(np.asarray(M, dtype=float), A.N_DMPS, dmp=dmp_set(dmp))[:, :, :A.N_JOINTS]
+    dq = np.diff(np.concatenate([np.zeros((q.shape[0], 1, A.N_JOINTS)), q], axis=1), axis=1)
+    return np.hypot(dq[..., 0], dq[..., 1:].sum(axis=-1))[:, first_step:].max(axis=1)
 
 
 def free_joint_qpos(model: mujoco.MjModel, body: int) -> int:

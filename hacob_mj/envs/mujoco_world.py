@@ -14,6 +14,12 @@ one ``mujoco.rollout`` call each (``_episode``), with the bits of the step-by-st
 ``run_episode(m, on_step)`` runs the same loop with per-step records, for rendering and
 inspection; its ``outcome`` is filled by the same ``_sample``/``_final`` code as
 ``execute``, so the two cannot disagree.
+
+A model may declare ``hacob_ramp_substeps`` = k (a custom numeric, 1 <= k <= substeps):
+then each hinge actuator's target moves linearly from the previous control step's
+command to this one over the first k substeps and holds it for the rest
+(``ramp_weights``); the gripper's command stays a step (its sign is the gripper state).
+Without it every substep gets the step's command, as in the planar worlds.
 """
 from __future__ import annotations
 
@@ -33,6 +39,7 @@ from .mujoco_rules import RuleConfig, ToolRules
 from .spec import WorldSpec
 
 SUBSTEPS_NUMERIC = "hacob_substeps"
+RAMP_NUMERIC = "hacob_ramp_substeps"
 _FULLPHYSICS = mujoco.mjtState.mjSTATE_FULLPHYSICS.value
 # what a rollout is given per step: the commands and the welds' on/off (a user input in
 # MuJoCo's terms, not part of the physics state, which a rollout would otherwise reset)
@@ -48,6 +55,26 @@ def substeps_of(model: mujoco.MjModel) -> int:
     if n < 1:
         raise ValueError(f"{SUBSTEPS_NUMERIC} must be >= 1, got {n}")
     return n
+
+
+def ramp_substeps_of(model: mujoco.MjModel) -> int | None:
+    """The substeps over which the joint targets ramp (custom numeric
+    ``hacob_ramp_substeps``), or None if the model declares no ramp."""
+    i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, RAMP_NUMERIC)
+    if i < 0:
+        return None
+    k, n = int(model.numeric_data[model.numeric_adr[i]]), substeps_of(model)
+    if not 1 <= k <= n:
+        raise ValueError(f"{RAMP_NUMERIC} must lie in [1, {SUBSTEPS_NUMERIC} = {n}], got {k}")
+    return k
+
+
+def ramp_weights(ramp: int, substeps: int) -> np.ndarray:
+    """Per substep j, the weight w of this step's command in the target (1 - w) c[t-1] +
+    w c[t]: (j + 1) / ramp over the first ``ramp`` substeps, exactly 1 from there on."""
+    w = np.arange(1, substeps + 1, dtype=float) / ramp
+    w[ramp - 1:] = 1.0
+    return w
 
 
 def actuator_map(model: mujoco.MjModel, commands: dict[str, int]) -> np.ndarray:
@@ -119,6 +146,16 @@ class MujocoToolWorld(World):
         self._commands_by_step = self._inputs[0, :, :self.model.nu]
         self._commands_by_step.shape = (N_STEPS, self.substeps, self.model.nu)   # (never a copy)
         self.command_of_actuator = actuator_map(self.model, commands)
+        # the joint-target ramp, if the MJCF declares one: the hinge actuators, the command
+        # that holds each at its rest angle (a hinge servo's target is pi * command), each
+        # substep's weight, and a buffer for the previous steps' commands
+        self.ramp_substeps = ramp_substeps_of(self.model)
+        if self.ramp_substeps is not None:
+            joints = self.model.actuator_trnid[:, 0]
+            self._ramp_act = np.flatnonzero(self.model.jnt_type[joints] == mujoco.mjtJoint.mjJNT_HINGE)
+            self._ramp_rest = self.model.qpos0[self.model.jnt_qposadr[joints[self._ramp_act]]] / np.pi
+            self._ramp_w = ramp_weights(self.ramp_substeps, self.substeps)[None, :, None]
+            self._ramp_prev = np.empty((N_STEPS, len(self._ramp_act)))
         self.n_dmps = int(max(commands.values())) + 1
         check_bounds(spec.motor_low, spec.motor_high, spec.name)
         self.dmp = dmp_set(spec.dmp or DEFAULT_DMP)
@@ -291,20 +328,38 @@ class MujocoToolWorld(World):
                                        rows[None], None, None, None)
 
     # ------------------------------------------------------------------ hooks
-    # A world whose physics needs more than one command per control step (the contact
-    # world ramps its joint targets across the substeps) or steps on after the last
-    # control step (until its ball is at rest) overrides these; the defaults are the
-    # magnet worlds' loop, unchanged.
+    # A world whose physics needs more than one command per control step or steps on after
+    # the last control step (the contact world ramps its joint targets across the substeps
+    # in its own way and steps on until its ball is at rest) overrides these; the
+    # defaults are the magnet worlds' loop, with the MJCF's ramp if it declares one (the
+    # 3-D world), without it unchanged (the planar world).
     def _fill_controls(self, ctrl_traj: np.ndarray) -> None:
         """Write each physics step's actuator commands into ``self._commands_by_step``
         (50, substeps, nu) from the control steps' ``ctrl_traj`` (50, nu): the step's
-        command at every substep."""
-        self._commands_by_step[:] = ctrl_traj[:, None, :]
+        command at every substep; with a ramp, each hinge's (1 - w) c[t-1] + w c[t] at
+        substep weight w (``ramp_weights``; c[-1]: the rest angles)."""
+        rows = self._commands_by_step
+        rows[:] = ctrl_traj[:, None, :]
+        if self.ramp_substeps is not None:
+            cur = ctrl_traj[:, self._ramp_act]
+            prev = self._ramp_prev
+            prev[0] = self._ramp_rest
+            prev[1:] = cur[:-1]
+            w = self._ramp_w
+            rows[:, :, self._ramp_act] = (1.0 - w) * prev[:, None, :] + w * cur[:, None, :]
 
     def _control_step(self, t: int) -> None:
         """The physics of control step ``t`` from the current state, its command in
-        ``data.ctrl`` (the substeps' rows are in ``self._commands_by_step[t]``)."""
-        mujoco.mj_step(self.model, self.data, self.substeps)
+        ``data.ctrl`` (the substeps' rows are in ``self._commands_by_step[t]``); with a
+        ramp, the substeps one by one, each with its row."""
+        if self.ramp_substeps is None:
+            mujoco.mj_step(self.model, self.data, self.substeps)
+            return
+        model, data = self.model, self.data
+        ctrl = data.ctrl
+        for row in self._commands_by_step[t]:
+            ctrl[:] = row
+            mujoco.mj_step(model, data)
 
     def _settle(self) -> None:
         """After the last control step, before the final values are read: nothing."""

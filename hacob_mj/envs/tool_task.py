@@ -4,8 +4,11 @@ The world's own MJCF, rule class and rule configuration (``mujoco_rules``), and 
 control-step loop as its episode runner (``MujocoToolWorld._episode``): write the step's
 commands to the actuators, let the rules release on a gripper change, run the substeps
 in one ``mj_step`` (``legacy_step=False``), bring the positions up to date and let the
-rules grasp and catch. Fed the clipped DMP commands of motor parameters m step by step,
-the task's ``outcome`` at the last step equals ``world.execute(m)`` (tests check it).
+rules grasp and catch. A model that declares a joint-target ramp
+(``hacob_ramp_substeps``, the 3-D world) runs the substeps one by one instead, each with
+its ramped targets (``RampedPhysics``), as the episode runner does. Fed the clipped DMP
+commands of motor parameters m step by step, the task's ``outcome`` at the last step
+equals ``world.execute(m)`` (tests check it).
 
 Every episode starts from rest and lasts 50 control steps; an action is one step's
 commands in [-1, 1] (clipped): the joint targets in units of pi, then the gripper (open
@@ -34,11 +37,35 @@ from dm_env import specs
 
 from ..dmp import N_STEPS
 from .mujoco_rules import RuleConfig, ToolRules
-from .mujoco_world import actuator_map, substeps_of
+from .mujoco_world import actuator_map, ramp_substeps_of, ramp_weights, substeps_of
 from .layout import OutcomeLayout
 from .spec import WorldSpec
 
 BoxOutcome = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
+
+
+class RampedPhysics(dm_mujoco.Physics):
+    """A ``Physics`` whose ``step(n)`` runs the n substeps one at a time, each with its
+    row of ``substep_controls`` (n, nu) in ``data.ctrl``, when the task has set them for
+    this step (a model with a joint-target ramp; they are used once); otherwise the plain
+    ``Physics.step``."""
+
+    substep_controls: np.ndarray | None = None
+
+    def step(self, nstep: int = 1) -> None:
+        rows = self.substep_controls
+        if rows is None:
+            super().step(nstep)
+            return
+        if len(rows) != nstep:
+            raise ValueError(f"{nstep} substeps asked for, {len(rows)} rows of substep controls set")
+        self.substep_controls = None
+        model, data = self.model.ptr, self.data.ptr
+        ctrl = data.ctrl
+        with self.check_invalid_state():
+            for row in rows:
+                ctrl[:] = row
+                mujoco.mj_step(model, data)
 
 
 class ToolTask(control.Task):
@@ -90,6 +117,16 @@ class ToolTask(control.Task):
         self.joint_names = tuple(mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) for j in joints)
         self._qpos = np.array([model.jnt_qposadr[j] for j in joints])
         self._qvel = np.array([model.jnt_dofadr[j] for j in joints])
+        # the joint-target ramp, as MujocoToolWorld applies it: the hinge actuators, their
+        # rest commands (the previous command of step 0) and each substep's weight
+        ramp = ramp_substeps_of(model)
+        self._ramp_act = None
+        if ramp is not None:
+            targets = model.actuator_trnid[:, 0]
+            self._ramp_act = np.flatnonzero(model.jnt_type[targets] == mujoco.mjtJoint.mjJNT_HINGE)
+            self._ramp_rest = model.qpos0[model.jnt_qposadr[targets[self._ramp_act]]] / np.pi
+            self._ramp_w = ramp_weights(ramp, substeps_of(model))[:, None]
+            self._ramp_prev = self._ramp_rest.copy()
         self._samples = [dict.fromkeys(self.spec.layout.sampled, 0.0) for _ in self.sample_steps]
 
     # ------------------------------------------------------------------ dm_control API
@@ -102,6 +139,11 @@ class ToolTask(control.Task):
         """Rest state of everything (physics.reset_context has already reset MjData)."""
         self.rules(physics).reset()
         self._t = 0
+        if self._ramp_act is not None:
+            if not isinstance(physics, RampedPhysics):
+                raise TypeError("this model ramps its joint targets across the substeps (hacob_ramp_substeps): "
+                                "its physics must be a tool_task.RampedPhysics (tool_environment builds one)")
+            self._ramp_prev = self._ramp_rest.copy()
 
     def before_step(self, action, physics):
         action = np.asarray(action, dtype=float)
@@ -111,8 +153,16 @@ class ToolTask(control.Task):
         if not np.all(np.isfinite(action)):
             raise ValueError(f"action must be finite; got {action}")
         rules = self.rules(physics)
-        physics.data.ptr.ctrl[:] = np.clip(action, -1.0, 1.0)[self._command_of_actuator]
+        ctrl = np.clip(action, -1.0, 1.0)[self._command_of_actuator]
+        physics.data.ptr.ctrl[:] = ctrl
         rules.before_physics()
+        if self._ramp_act is not None:          # each substep's targets, as the world's
+            w = self._ramp_w
+            rows = np.repeat(ctrl[None], len(w), axis=0)
+            cur = ctrl[self._ramp_act]
+            rows[:, self._ramp_act] = (1.0 - w) * self._ramp_prev[None, :] + w * cur[None, :]
+            physics.substep_controls = rows
+            self._ramp_prev = cur
 
     def after_step(self, physics):
         mujoco.mj_kinematics(physics.model.ptr, physics.data.ptr)
@@ -215,7 +265,7 @@ def tool_environment(task: ToolTask, xml_path: str | Path, flat_observation: boo
     """A ``dm_control.rl.control.Environment`` of ``task`` on the MJCF at ``xml_path``:
     50 control steps of ``hacob_substeps`` physics steps each, then the episode ends (and
     the next step resets it to rest)."""
-    physics = dm_mujoco.Physics.from_xml_path(str(xml_path))
+    physics = RampedPhysics.from_xml_path(str(xml_path))
     task.flat_observation = flat_observation
     n_sub = substeps_of(physics.model.ptr)
     control_dt = physics.timestep() * n_sub
@@ -223,5 +273,6 @@ def tool_environment(task: ToolTask, xml_path: str | Path, flat_observation: boo
     # step of margin keeps that exactly 50 whatever the rounding of the product
     time_limit = (N_STEPS - 0.5) * control_dt
     # legacy_step=False: one plain mj_step per control step, as the episode runner does
+    # (per substep with a ramp: RampedPhysics)
     return control.Environment(physics, task, time_limit=time_limit, n_sub_steps=n_sub,
                                flat_observation=flat_observation, legacy_step=False)
