@@ -74,3 +74,12 @@ def test_discrete_channels_are_sampled_channels_and_give_every_sample():
     assert sorted(P.LAYOUT.discrete_indices()) == [P.LAYOUT.index("gripper", k) for k in range(3)] == [6, 7, 8]
     with pytest.raises(ValueError, match="discrete channels \\['box'\\]"):
         OutcomeLayout(sample_steps=(1, 2), sampled=("hand_x",), final=("box",), discrete=("box",))
+
+
+def test_stick_rest_values_are_the_rounded_rest_magnets():
+    # the behaviour rule's stick rest values: each magnet's rest x rounded to 2 decimals,
+    # as the authors' analysis used them; the 3-D world shares the sample steps
+    assert P.STICK_REST_X == tuple(round(float(P.rest_magnet(i)[0]), 2) for i in range(len(P.STICKS)))
+    assert P.STICK_REST_X == (-1.17, 0.96)
+    assert [v for _, v in envs.spec("planar_tools").behaviour.stick] == [-1.17, 0.96]
+    assert envs.spec("arm3d_tools").layout.sample_steps == P.LAYOUT.sample_steps

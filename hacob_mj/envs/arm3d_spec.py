@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..dmp import DEFAULT_DMP, dmp_set
-from .layout import OutcomeLayout
+from .layout import PAPER_SAMPLE_STEPS, OutcomeLayout
 from .spec import BehaviourRule, Space, TOOL_CHOICE, TOOL_EXPLORATION, TOOL_HIERARCHY, WorldSpec
 
 N_JOINTS = 4                     # yaw, then three pitch joints
@@ -49,7 +49,6 @@ _BOX_XY = np.array([(-0.7, 0.7), (0.0, 0.6), (0.0, 1.0), (0.0, 1.4), (0.7, 0.7),
 BOXES = np.hstack([_BOX_XY - BOX_SIZE / 2, _BOX_XY + BOX_SIZE / 2])   # (xmin, ymin, xmax, ymax)
 BOX_CENTRES = np.column_stack([0.5 * (BOXES[:, :2] + BOXES[:, 2:]), np.full(len(BOXES), 0.5 * BOX_HEIGHT)])
 DIST_CLIP = 0.3
-SAMPLE_STEPS = (15, 32, 49)
 TABLE = (-2.0, 2.0, -2.0, 2.0)   # the table top (xmin, xmax, ymin, ymax): the exploration grid
 
 REACH = sum(SEGMENTS)            # the hand is within REACH of the shoulder
@@ -88,7 +87,7 @@ def box_outcome(ball: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 # ------------------------------------------------------------------ outcome layout
 # each channel's 3 samples, channel by channel, as in 2D, then the ball, box and distance
 LAYOUT = OutcomeLayout(
-    sample_steps=SAMPLE_STEPS,
+    sample_steps=PAPER_SAMPLE_STEPS,
     sampled=("hand_x", "hand_y", "hand_z", "gripper", "stick1_x", "stick1_y", "stick1_z",
              "stick2_x", "stick2_y", "stick2_z"),
     final=("ball_x", "ball_y", "ball_z", "box", "dist"),

@@ -7,6 +7,9 @@ from typing import Mapping
 import numpy as np
 
 AXES = "xyz"
+# the paper's sample steps (0-based) of the per-step channels, at which both tool-use
+# worlds (planar and 3-D) sample their outcomes: the one place they are written
+PAPER_SAMPLE_STEPS = (15, 32, 49)
 
 
 @dataclass(frozen=True)

@@ -44,6 +44,8 @@ from math import dist
 import mujoco
 import numpy as np
 
+from . import planar_spec
+
 
 @dataclass(frozen=True)
 class StickNames:
@@ -66,8 +68,10 @@ class RuleConfig:
     gripper_actuator: str             # its command's sign is the gripper state
     sticks: tuple[StickNames, ...]    # in checking order (stick 1 before stick 2)
     ball_body: str
-    grasp_radius: float = 0.2
-    magnet_radius: float = 0.1
+    # the planar world's thresholds by default, from its spec (a world with others, the
+    # 3-D one, gives its own: arm3d_mujoco.ARM3D_RULES)
+    grasp_radius: float = planar_spec.GRASP_RADIUS
+    magnet_radius: float = planar_spec.MAGNET_RADIUS
 
 
 PLANAR_RULES = RuleConfig(

@@ -11,7 +11,7 @@ import math
 import numpy as np
 
 from ..dmp import DEFAULT_DMP, dmp_set
-from .layout import OutcomeLayout
+from .layout import PAPER_SAMPLE_STEPS, OutcomeLayout
 from .spec import BehaviourRule, Space, TOOL_CHOICE, TOOL_EXPLORATION, TOOL_HIERARCHY, WorldSpec
 
 SEGMENTS = (0.5, 0.3, 0.2)
@@ -41,7 +41,7 @@ DIST_CLIP = 0.3
 # the 25 outcome values: hand x, y and gripper state, then each stick's magnet x, y, each
 # at steps 15, 32 and 49 (0-based); then the ball's final x, y, its box and distance
 LAYOUT = OutcomeLayout(
-    sample_steps=(15, 32, 49),
+    sample_steps=PAPER_SAMPLE_STEPS,
     sampled=("hand_x", "hand_y", "gripper", "stick1_x", "stick1_y", "stick2_x", "stick2_y"),
     final=("ball_x", "ball_y", "box", "dist"),
     discrete=("gripper",),
@@ -58,6 +58,13 @@ SENSORY_HIGH = LAYOUT.vector({name: hi for name, (_, hi) in BOUNDS.items()})
 def rest_magnet(stick: int) -> tuple[float, float]:
     length, hx, hy, angle = STICKS[stick]
     return hx + length * np.cos(np.pi * angle), hy + length * np.sin(np.pi * angle)
+
+
+# The behaviour rule's stick rest values: each stick's magnet's rest x rounded to 2
+# decimals, round(rest_magnet(i)[0], 2) (-1.1743 and 0.9621), as the authors' analysis
+# used them (docs/model.md#measures, docs/authors-data.md); tests/test_layout.py checks
+# them against rest_magnet. Written as the rounded literals the analysis compared with.
+STICK_REST_X = (-1.17, 0.96)
 
 
 def box_outcome(ball: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -99,8 +106,8 @@ def planar_spec(name: str, dmp: str = DEFAULT_DMP) -> WorldSpec:
     }
     behaviour = BehaviourRule(
         object=((L.index("ball_x"), BALL_REST[0]),),
-        # docs/model.md#measures uses the rounded rest values -1.17 and 0.96
-        stick=((L.index("stick1_x", -1), -1.17), (L.index("stick2_x", -1), 0.96)),
+        # docs/model.md#measures uses the rounded rest values (STICK_REST_X)
+        stick=tuple((L.index(f"stick{i + 1}_x", -1), x) for i, x in enumerate(STICK_REST_X)),
     )
     return WorldSpec(
         name=name,
