@@ -177,13 +177,21 @@ class ToolRules:
         # no magnet welds: no magnet ever catches the ball
         self._magnet_r = config.magnet_radius if self.magnet_weld else -math.inf
         self._n = n
+        # which MJCF element each read-out point is, the one place that says it: point
+        # name -> (MjData position array, row). The hand is the gripper site, ``stickN``
+        # stick N's magnet site, the ball its body. The outcome's channels (``hand_x``,
+        # ``stick1_y``, ``ball_z``: MujocoToolWorld), the per-step records, the dm_control
+        # task's observations and these rules read them by ``point`` / ``hand`` /
+        # ``magnet`` / ``ball``.
+        self.points = {"hand": ("site_xpos", self.gripper_site), "ball": ("xpos", self.ball_body)}
+        self.points.update({f"stick{i + 1}": ("site_xpos", s) for i, s in enumerate(self.magnet_site)})
         # row views into the data's arrays (MjData never reallocates them): the per-step
         # checks then read positions without creating arrays
         self._ctrl = data.ctrl
-        self._hand_pos = data.site_xpos[self.gripper_site]
+        self._hand_pos = self.hand()
         self._handle_pos = [data.site_xpos[s] for s in self.handle_site]
-        self._magnet_pos = [data.site_xpos[s] for s in self.magnet_site]
-        self._ball_pos = data.xpos[self.ball_body]
+        self._magnet_pos = [self.magnet(i) for i in range(n)]
+        self._ball_pos = self.ball()
         self.reset()
 
     def _check_weld(self, eq: int, body1: int, body2: int) -> None:
@@ -195,6 +203,30 @@ class ToolRules:
             want = (mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, body1),
                     mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, body2))
             raise ValueError(f"weld {name!r} must join bodies {want[0]!r} (body1) and {want[1]!r} (body2)")
+
+    # ---------------------------------------------------------------- read-outs
+    # Views of the live MjData rows (up to date once the positions are: after a step's
+    # kinematics); a caller that keeps one past the step copies it.
+    def point(self, name: str) -> np.ndarray:
+        """The world position (3,) of read-out point ``name`` (``self.points``)."""
+        field, row = self.points[name]
+        return getattr(self.data, field)[row]
+
+    def hand(self) -> np.ndarray:
+        """The hand: the gripper site's position."""
+        return self.point("hand")
+
+    def hand_axis(self) -> np.ndarray:
+        """The gripper site's x axis: the direction a held stick points."""
+        return self.data.site_xmat[self.gripper_site].reshape(3, 3)[:, 0]
+
+    def magnet(self, i: int) -> np.ndarray:
+        """Stick ``i``'s magnet site (0-based; outcome channel ``stick{i + 1}_*``)."""
+        return self.point(f"stick{i + 1}")
+
+    def ball(self) -> np.ndarray:
+        """The ball body's position."""
+        return self.point("ball")
 
     # ---------------------------------------------------------------- episode state
     def reset(self) -> None:

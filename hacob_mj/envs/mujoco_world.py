@@ -196,9 +196,7 @@ class MujocoToolWorld(World):
         coordinate, "gripper" for the rules' gripper state, or None for a value
         ``_finish_batch`` computes (an error for a sampled channel)."""
         point, axis = OutcomeLayout.split(name)
-        rules = self.rules
-        rows = {"hand": ("site_xpos", rules.gripper_site), "ball": ("xpos", rules.ball_body)}
-        rows.update({f"stick{i + 1}": ("site_xpos", s) for i, s in enumerate(rules.magnet_site)})
+        rows = self.rules.points                   # which MJCF element each point is
         if axis is not None and point in rows:
             field, row = rows[point]
             return field, 3 * int(row) + axis
@@ -437,15 +435,14 @@ class MujocoToolWorld(World):
             "ball": np.empty((N_STEPS, 3)), "held": np.empty((N_STEPS, n_sticks), dtype=bool),
             "caught_by": np.empty(N_STEPS, dtype=int), "qpos": np.empty((N_STEPS, model.nq)),
         }
-        grip = rules.gripper_site
 
         def record(t: int) -> None:
-            rec["hand"][t] = data.site_xpos[grip]
-            rec["hand_axis"][t] = data.site_xmat[grip].reshape(3, 3)[:, 0]
+            rec["hand"][t] = rules.hand()
+            rec["hand_axis"][t] = rules.hand_axis()
             rec["gripper"][t] = rules.gripper_state
-            for i, s in enumerate(rules.magnet_site):
-                rec["magnets"][t, i] = data.site_xpos[s]
-            rec["ball"][t] = data.xpos[rules.ball_body]
+            for i in range(n_sticks):
+                rec["magnets"][t, i] = rules.magnet(i)
+            rec["ball"][t] = rules.ball()
             rec["held"][t] = rules.held
             rec["caught_by"][t] = rules.caught_by
             rec["qpos"][t] = data.qpos

@@ -168,7 +168,7 @@ class ToolTask(control.Task):
         mujoco.mj_kinematics(physics.model.ptr, physics.data.ptr)
         rules = self.rules(physics)
         rules.after_physics()
-        channels = self._channels(physics.data.ptr)
+        channels = self._channels()
         for k, t in enumerate(self.sample_steps):
             if t == self._t:
                 self._samples[k] = channels
@@ -178,20 +178,20 @@ class ToolTask(control.Task):
         rules = self.rules(physics)
         data = physics.data.ptr
         d = self.dims
-        ball = data.xpos[rules.ball_body][:d].copy()
+        ball = rules.ball()[:d].copy()
         box, dist = self._box_outcome(ball[None])
         obs = collections.OrderedDict()
         obs["joint_angles"] = data.qpos[self._qpos] / np.pi
         obs["joint_velocities"] = data.qvel[self._qvel] / np.pi
-        obs["hand"] = data.site_xpos[rules.gripper_site][:d].copy()
-        obs.update(self.hand_orientation(data.site_xmat[rules.gripper_site].reshape(3, 3)[:, 0]))
+        obs["hand"] = rules.hand()[:d].copy()
+        obs.update(self.hand_orientation(rules.hand_axis()))
         obs["gripper"] = np.array([rules.gripper_state])
-        for i, site in enumerate(rules.magnet_site):
-            obs[f"stick{i + 1}_magnet"] = data.site_xpos[site][:d].copy()
+        for i in range(len(rules.magnet_site)):
+            obs[f"stick{i + 1}_magnet"] = rules.magnet(i)[:d].copy()
         obs["ball"] = ball
         obs["box"] = box
         obs["box_distance"] = dist
-        obs["outcome"] = self._outcome(self._channels(data), ball, box, dist)
+        obs["outcome"] = self._outcome(self._channels(), ball, box, dist)
         return obs
 
     def observation_spec(self, physics):
@@ -237,16 +237,14 @@ class ToolTask(control.Task):
         (the direction a held stick points)."""
         raise NotImplementedError
 
-    def _channels(self, data) -> dict[str, float]:
+    def _channels(self) -> dict[str, float]:
         """This step's values of the layout's sampled channels, by name (``hand_x``,
-        ``gripper``, ``stick1_y``, ...: the hand, the gripper state, each magnet)."""
+        ``gripper``, ``stick1_y``, ...: the rules' read-out points and gripper state)."""
         rules = self._rules
-        points = {"hand": data.site_xpos[rules.gripper_site]}
-        points.update((f"stick{i + 1}", data.site_xpos[s]) for i, s in enumerate(rules.magnet_site))
         out = {}
         for name in self.spec.layout.sampled:
             point, axis = OutcomeLayout.split(name)
-            out[name] = float(rules.gripper_state) if axis is None else float(points[point][axis])
+            out[name] = float(rules.gripper_state) if axis is None else float(rules.point(point)[axis])
         return out
 
     def _outcome(self, now: dict[str, float], ball, box, dist) -> np.ndarray:
