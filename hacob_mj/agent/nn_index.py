@@ -474,24 +474,27 @@ def _scan_margin(ref, x, sq_max) -> float:
     return ref + 2.0 * bound + _REL * max(ref + xx, 0.0)
 
 
+@kernel
+def _keep_least(d, i, best, count, ids):
+    """Row i at exact distance d, offered to the rows kept at the least distance ``best``
+    (``count`` of them in ids): returns the new (best, count)."""
+    if d < best:
+        best, count = d, 0
+    if d == best:
+        ids[count] = i
+        count += 1
+    return best, count
+
+
 @kernel("i8(f4[:, ::1], f4[::1], f8[:, ::1], i8, f8[::1], f8, f4[::1], i8[::1], f8[::1])")
 def _scan_nearest(pt, sq, p, n, x, sq_max, approx, ids, dmin) -> int:
     """Every row of p[:n] at the exact minimum of ``sqdist`` to x, ascending, into ids;
     that minimum into dmin[0]. Returns how many."""
-    _scan_filter(pt, sq, n, x, approx)
-    ref = np.inf
-    for i in range(n):
-        ref = min(ref, np.float64(approx[i]))
-    limit = _scan_margin(ref, x, sq_max)
+    limit = _scan_margin(_filter_min(pt, sq, n, x, approx), x, sq_max)
     best, count = np.inf, 0
     for i in range(n):
         if approx[i] <= limit:
-            d = _sqdist_one(p, i, x)
-            if d < best:
-                best, count = d, 0
-            if d == best:
-                ids[count] = i
-                count += 1
+            best, count = _keep_least(_sqdist_one(p, i, x), i, best, count, ids)
     dmin[0] = best
     return count
 
@@ -533,13 +536,7 @@ def _exact_nearest(p, cand, x, ids, dmin) -> int:
     and distinct, into ids; that minimum into dmin[0]. Returns how many."""
     best, count = np.inf, 0
     for c in range(cand.shape[0]):
-        i = cand[c]
-        d = _sqdist_one(p, i, x)
-        if d < best:
-            best, count = d, 0
-        if d == best:
-            ids[count] = i
-            count += 1
+        best, count = _keep_least(_sqdist_one(p, cand[c], x), cand[c], best, count, ids)
     if count > 1:
         distinct = np.unique(ids[:count])
         count = distinct.shape[0]
