@@ -244,6 +244,26 @@ class ToolRules:
         self.n_held = 0
         self.caught_by = -1
 
+    def control_step(self, ctrl, physics) -> None:
+        """One control step under the rules, its order written here once (the module's
+        1-3): the step's commands ``ctrl`` to the actuators, release on a gripper change
+        (``before_physics``), the substeps of physics (``physics()``: the caller's, plain
+        or ramped), then ``end_step``: positions refreshed, grasp on closing, the magnets.
+        The episode runner (``MujocoToolWorld._episode``, at every step under the rules)
+        and the dm_control task (``tool_task.RampedPhysics.step``) both run it."""
+        self._ctrl[:] = ctrl
+        self.before_physics()
+        physics()
+        self.end_step()
+
+    def end_step(self) -> None:
+        """The end of a control step, after its physics: the positions brought up to date
+        (``mj_kinematics``), then ``after_physics``. Also the end of the step after a
+        native stretch of quiet steps (``MujocoToolWorld._episode``: ``idle`` has noted
+        what ``before_physics`` would have)."""
+        mujoco.mj_kinematics(self.model, self.data)
+        self.after_physics()
+
     def before_physics(self) -> None:
         """After the step's commands are written, before stepping: release on a change."""
         state = 1.0 if self._ctrl[self.gripper_act] >= 0.0 else -1.0

@@ -1,10 +1,11 @@
 """What every MuJoCo tool-use world shares: model loading, the episode loop, stability checks.
 
 An episode, from rest: the motor parameters are rolled out as DMPs (clipped to
-[-1, 1]), giving 50 control steps of commands. Each control step writes the commands to
-the actuators, lets ``ToolRules`` release on a gripper change, runs the substeps of
-physics in one ``mj_step`` call, refreshes the positions and lets the rules grasp and
-catch. The outcome is written in the order of the spec's ``OutcomeLayout``: each channel
+[-1, 1]), giving 50 control steps of commands. Each control step is
+``ToolRules.control_step`` (the one place its order is written, shared with the
+dm_control task): it writes the commands to the actuators, lets the rules release on a
+gripper change, runs the substeps of physics in one ``mj_step`` call, refreshes the
+positions and lets the rules grasp and catch. The outcome is written in the order of the spec's ``OutcomeLayout``: each channel
 is read from the simulation (``hand_x``: the gripper site, ``stickN_y``: stick N's magnet
 site, ``ball_z``: the ball body, ``gripper``: the rules' gripper state) at the sample
 steps and at the end; a subclass fills what is computed from them (``_finish_batch``: box
@@ -250,7 +251,7 @@ class MujocoToolWorld(World):
         are those of the step-by-step loop. While a stick is held, every step is under
         the rules (a magnet may catch the ball after any of them)."""
         model, data, rules = self.model, self.data, self.rules
-        kinematics, before, after = mujoco.mj_kinematics, rules.before_physics, rules.after_physics
+        control_step, physics = rules.control_step, self._control_step
         samples = self.sample_steps
         # each step's gripper state by the rules' own test (open: command >= 0)
         is_open = ctrl_traj[:, rules.gripper_act] >= 0.0
@@ -275,11 +276,9 @@ class MujocoToolWorld(World):
         k = 0
         t = 0
         while t < N_STEPS:
-            if rules.n_held:                  # every step under the rules
+            if rules.n_held:                  # every step under the rules: ToolRules.control_step
                 u = t
-                data.ctrl[:] = ctrl_traj[t]
-                before()
-                self._control_step(t)
+                control_step(ctrl_traj[t], lambda: physics(u))
                 if not (rules.closing or rules.n_held or needs[t]):
                     t += 1
                     continue                  # just released, nothing to look at
@@ -287,10 +286,10 @@ class MujocoToolWorld(World):
                 u = needs.index(True, t)
                 self._advance(controls, t, u, episode, fresh)
                 fresh = False
-                # what before_physics would note for step u, with nothing held
+                # what before_physics would note for step u, with nothing held (no rule
+                # acts before its physics), then the step's end as control_step's
                 rules.idle((1.0 if opened[u - 1] else -1.0) if u else 0.0, 1.0 if opened[u] else -1.0)
-            kinematics(model, data)
-            after()
+                rules.end_step()
             if on_step is not None:
                 on_step(u)
             if u == samples[k]:

@@ -1,10 +1,12 @@
 """A MuJoCo tool-use world as a dm_control task, stepped one control step at a time.
 
 The world's own MJCF, rule class and rule configuration (``mujoco_rules``), and the same
-control-step loop as its episode runner (``MujocoToolWorld._episode``): write the step's
-commands to the actuators, let the rules release on a gripper change, run the substeps
-in one ``mj_step`` (``legacy_step=False``), bring the positions up to date and let the
-rules grasp and catch. A model that declares a joint-target ramp
+control step as its episode runner (``MujocoToolWorld._episode``), the one function
+``ToolRules.control_step``: write the step's commands to the actuators, let the rules
+release on a gripper change, run the substeps in one ``mj_step`` (``legacy_step=False``),
+bring the positions up to date and let the rules grasp and catch. The task's
+``before_step`` hands the step to the physics (``RampedPhysics.control``), whose
+``step`` runs it around its substeps; ``after_step`` records the samples. A model that declares a joint-target ramp
 (``hacob_ramp_substeps``, the 3-D world) runs the substeps one by one instead, each with
 its ramped targets (``RampedPhysics``), as the episode runner does. Fed the clipped DMP
 commands of motor parameters m step by step, the task's ``outcome`` at the last step
@@ -45,14 +47,26 @@ BoxOutcome = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
 
 
 class RampedPhysics(dm_mujoco.Physics):
-    """A ``Physics`` whose ``step(n)`` runs the n substeps one at a time, each with its
-    row of ``substep_controls`` (n, nu) in ``data.ctrl``, when the task has set them for
-    this step (a model with a joint-target ramp; they are used once); otherwise the plain
-    ``Physics.step``."""
+    """A ``Physics`` whose ``step(n)`` runs the control step the task has set
+    (``control``: the rules and the step's actuator commands, used once) with
+    ``ToolRules.control_step`` around its n substeps; without one, just the substeps.
+    The substeps run one at a time, each with its row of ``substep_controls`` (n, nu) in
+    ``data.ctrl``, when the task has set them for this step (a model with a joint-target
+    ramp; they are used once); otherwise as the plain ``Physics.step``."""
 
     substep_controls: np.ndarray | None = None
+    control: tuple | None = None
 
     def step(self, nstep: int = 1) -> None:
+        pending = self.control
+        if pending is None:
+            self._substeps(nstep)
+            return
+        self.control = None
+        rules, ctrl = pending
+        rules.control_step(ctrl, lambda: self._substeps(nstep))
+
+    def _substeps(self, nstep: int) -> None:
         rows = self.substep_controls
         if rows is None:
             super().step(nstep)
@@ -154,8 +168,10 @@ class ToolTask(control.Task):
             raise ValueError(f"action must be finite; got {action}")
         rules = self.rules(physics)
         ctrl = np.clip(action, -1.0, 1.0)[self._command_of_actuator]
-        physics.data.ptr.ctrl[:] = ctrl
-        rules.before_physics()
+        if not isinstance(physics, RampedPhysics):
+            raise TypeError("the task's control step runs in its physics' step: the physics must be a "
+                            "tool_task.RampedPhysics (tool_environment builds one)")
+        physics.control = (rules, ctrl)         # run by physics.step: ToolRules.control_step
         if self._ramp_act is not None:          # each substep's targets, as the world's
             w = self._ramp_w
             rows = np.repeat(ctrl[None], len(w), axis=0)
@@ -165,9 +181,7 @@ class ToolTask(control.Task):
             self._ramp_prev = cur
 
     def after_step(self, physics):
-        mujoco.mj_kinematics(physics.model.ptr, physics.data.ptr)
-        rules = self.rules(physics)
-        rules.after_physics()
+        # the step (rules included) ran in physics.step; here: the samples
         channels = self._channels()
         for k, t in enumerate(self.sample_steps):
             if t == self._t:
