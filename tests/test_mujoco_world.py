@@ -331,3 +331,46 @@ def test_an_episode_depends_on_nothing_before_it(kinematic):
         for m, want in zip(M, expected):
             before()
             assert world.execute(m).tobytes() == want
+
+
+# run_trial("planar_tools", "F-RGB", 100000, 2), iteration 9315 (bootstrap included):
+# stick 1 caught the ball, was let go, and is grasped again; its placement on the
+# gripper turns it by -2.23 rad and moves it 0.7 m, the ball left behind for the magnet
+# weld to swing into place in one substep: mjWARN_BADQACC at dof 13 (ball_rot), t = 1.4133
+REGRASP_WITH_BALL = [0.19686752916543288, -0.2500008413329473, -0.009015139191432724, 0.5102536441080541,
+                     0.4468777663983708, -0.8035009918663806, 0.37389634339206423, 0.7196784045698459,
+                     0.19692431709368957, -0.6295888878622662, -0.26099186406879976, -0.6332144700227406]
+
+
+def test_regrasping_the_stick_that_holds_the_ball_is_rerun_carrying_it(tmp_path, monkeypatch, kinematic):
+    monkeypatch.chdir(tmp_path)     # the first run's MuJoCo warning goes to ./MUJOCO_LOG.TXT
+    from hacob_mj.analysis.behaviour import behaviour
+    w = MujocoPlanarWorld()
+    m = np.array(REGRASP_WITH_BALL)
+    s = w.execute(m)                # before the rerun: SimulationError (mjWARN_BADQACC, dof 13)
+    assert w.rules.regrasped_caught and not w.rules.carry_ball
+    k = kinematic.execute(m)
+    np.testing.assert_allclose(s, k, atol=5e-4)
+    rule = w.spec.behaviour
+    assert behaviour(s[None], rule).tolist() == behaviour(k[None], rule).tolist()
+    # the same outcome by every path, deterministically
+    assert np.array_equal(w.execute_batch(np.stack([m, -m, m]))[[0, 2]], np.stack([s, s]))
+    assert np.array_equal(w.run_episode(m)["outcome"], s)
+    assert np.array_equal(MujocoPlanarWorld().execute(m), s)
+
+
+def test_stable_episodes_keep_their_bytes(world):
+    # hashes of the outcomes before the rerun existed (commit b0fe937): 300 random
+    # episodes, and the 292 stable ones of 300 perturbations of REGRASP_WITH_BALL (34 of
+    # them regrasp the stick holding the ball; the 8 listed diverged then)
+    import hashlib
+    rng = np.random.default_rng(123)
+    R = rng.uniform(-1, 1, (300, 12))
+    Q = np.clip(np.array(REGRASP_WITH_BALL) + rng.normal(0, 0.02, (300, 12)), -1, 1)
+    unstable = [14, 24, 159, 173, 190, 208, 232, 297]
+    stable = np.setdiff1d(np.arange(300), unstable)
+    assert hashlib.sha256(world.execute_batch(R).tobytes()).hexdigest() == \
+        "b151b434c61d2b1201d576992af1c1b6f7ff5d9d95ab9f5a8d922865a60f25bf"
+    assert hashlib.sha256(world.execute_batch(Q[stable]).tobytes()).hexdigest() == \
+        "b77b6b1c44815aca4f34f6755015c71e6ded94be580111ae490deca958262052"
+    assert np.isfinite(world.execute_batch(Q[unstable])).all()

@@ -9,17 +9,33 @@ and its actuators, computes the box and distance, and gives the records in the p
 For rendering and inspection, ``world.model`` / ``world.data`` are the raw MuJoCo objects
 and ``world.run_episode(m, on_step)`` runs one episode calling ``on_step(t, model, data)``
 after each of the 50 control steps (rules applied, positions up to date).
+
+One episode in which the simulation goes unstable is run again (``_episode``): when a
+stick is grasped while its magnet holds the ball, the rules teleport the stick onto the
+gripper (turned by up to pi, moved up to a metre) but leave the ball where it was, so the
+magnet weld must swing the ball into place within one substep. Its rotational
+correction is linearised (MuJoCo's quaternion residual), and from a turn of about 2 rad
+on, with the ball's rotational inertia 1e-7 and no armature, it overshoots and diverges
+(``mjWARN_BADQACC`` at dof 13, ``ball_rot``; run_trial planar_tools F-RGB seed 2,
+iteration 9315). Such an episode is rerun from rest with ``PlanarRules.carry_ball`` on:
+the grasp then moves the caught ball with its stick (same pose relative to the stick, as
+the kinematic model's ball follows its magnet), and its outcome is returned. Every other
+episode, stable ones with such a grasp included, runs exactly as before, to the bit: the
+first run is always the old one, and only its failure starts the second.
 """
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
+import mujoco
 import numpy as np
 
 from ..dmp import DEFAULT_DMP
 from ..paths import model_path
 from . import planar_spec as P
-from .mujoco_rules import PLANAR_RULES, RuleConfig
+from .base import SimulationError
+from .mujoco_rules import PLANAR_RULES, RuleConfig, ToolRules, rotate_about_z, translate_body
 from .mujoco_world import MujocoToolWorld
 
 MODEL_FILE = "planar_tools.xml"
@@ -28,13 +44,70 @@ ACTUATOR_COMMANDS = {"joint1": 0, "joint2": 1, "joint3": 2, "gripper": 3, "gripp
 _BOX, _DIST, _BALL = P.LAYOUT.index("box"), P.LAYOUT.index("dist"), P.LAYOUT.span("ball_x", "ball_y")
 
 
+class PlanarRules(ToolRules):
+    """``ToolRules`` with the rerun's option ``carry_ball`` (off by default: exactly
+    ``ToolRules``): a stick grasped while its magnet holds the ball takes the ball with it
+    (the ball keeps its pose relative to the stick, velocities zeroed), instead of leaving
+    it for the magnet weld to drag into place. ``regrasped_caught`` says whether the
+    episode so far had such a grasp (either way)."""
+
+    carry_ball = False
+
+    def reset(self) -> None:
+        super().reset()
+        self.regrasped_caught = False
+
+    def place_stick(self, i: int) -> None:
+        if self.caught_by != i:
+            super().place_stick(i)
+            return
+        self.regrasped_caught = True
+        if not self.carry_ball:
+            super().place_stick(i)
+            return
+        m, d = self.model, self.data
+        stick, ball = self.stick_body[i], self.ball_body
+        rot = d.xmat[stick].reshape(3, 3)
+        rel = rot.T @ (d.xpos[ball] - d.xpos[stick])          # the ball in the stick's frame
+        before = math.atan2(rot[1, 0], rot[0, 0])
+        super().place_stick(i)                                # positions up to date
+        rot = d.xmat[stick].reshape(3, 3)
+        rotate_about_z(m, d, ball, math.atan2(rot[1, 0], rot[0, 0]) - before)
+        mujoco.mj_kinematics(m, d)
+        translate_body(m, d, ball, d.xpos[stick] + rot @ rel - d.xpos[ball])
+        d.qvel[self.ball_dofs] = 0.0
+        mujoco.mj_kinematics(m, d)
+
+
 class MujocoPlanarWorld(MujocoToolWorld):
     """The paper's 2D world in MuJoCo. ``xml_path`` selects another MJCF (same names)."""
 
     def __init__(self, name: str = "planar_tools", xml_path: str | Path | None = None,
                  rules: RuleConfig = PLANAR_RULES, dmp: str = DEFAULT_DMP):
         super().__init__(P.planar_spec(name, dmp), xml_path if xml_path is not None else model_path(MODEL_FILE),
-                         rules, ACTUATOR_COMMANDS)
+                         rules, ACTUATOR_COMMANDS, rules_class=PlanarRules)
+
+    def _episode(self, ctrl_traj, out, episode, on_step=None) -> None:
+        """The base's episode; if it goes unstable after a grasp of the stick that holds
+        the ball, once more from rest with the rules' ``carry_ball`` on (the module's
+        docstring), and that outcome (``on_step`` is then called again from step 0). An
+        instability without such a grasp, or again in the rerun, raises the first error."""
+        rules = self.rules
+        try:
+            super()._episode(ctrl_traj, out, episode, on_step)
+            return
+        except SimulationError as first:
+            if not rules.regrasped_caught:
+                raise
+            error = first
+        mujoco.mj_resetData(self.model, self.data)
+        rules.carry_ball = True
+        try:
+            super()._episode(ctrl_traj, out, episode, on_step)
+        except SimulationError as again:
+            raise error from again
+        finally:
+            rules.carry_ball = False
 
     def _finish_batch(self, out: np.ndarray) -> None:
         out[:, _BOX], out[:, _DIST] = P.box_outcome(out[:, _BALL])
