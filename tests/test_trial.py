@@ -148,3 +148,24 @@ def test_a_rule_registered_without_a_promise_is_taken_to_read_interests(monkeypa
     strategies.register("model_babbling", "test-uniform", strategies.babbling.uniform)
     cond = Condition("H-test", model_babbling="test-uniform")
     assert Learner(envs.spec(KIN), cond).defers_interest is False
+
+
+def test_an_unstable_episode_names_where_it_happened_and_its_motor_vector():
+    # a trial is deterministic: the rerun a user would try fails at the same place, so the
+    # error says which episode and gives the vector that reproduces it with execute(m)
+    from hacob_mj.envs.base import SimulationError
+    world = envs.load(KIN)
+    seen = []
+    real = world.execute
+
+    def execute(m):
+        seen.append(np.array(m))
+        if len(seen) == 7:
+            raise SimulationError("episode 0: MuJoCo warning mjWARN_BADQACC")
+        return real(m)
+    world.execute = execute
+    with pytest.raises(SimulationError, match=r"H-P-AMB seed 4 on planar_tools_kinematic, episode 6 of 130 "
+                                              r"\(bootstrap included\): episode 0: MuJoCo warning") as err:
+        hacob_mj.run_trial(world, "H-P-AMB", 30, 4)
+    vector = str(err.value).split("its motor vector: ")[1]
+    assert np.array(eval(vector)).tobytes() == seen[6].tobytes()     # the exact bits, reproducible

@@ -15,6 +15,7 @@ from typing import Callable
 import numpy as np
 
 from ..version import __version__
+from ..envs.base import SimulationError
 from ..agent.architecture import Learner
 from ..agent.conditions import Condition, make_condition, with_overrides
 from ..trial_log import TrialLog, save_timing
@@ -92,7 +93,13 @@ def run_trial(env, condition, iterations: int, seed: int, overrides: dict | None
     try:
         for t in range(n):
             plan = learner.plan_bootstrap(rng) if t < cond.bootstrap else learner.plan(rng)
-            s = world.execute(plan.m)
+            try:
+                s = world.execute(plan.m)
+            except SimulationError as exc:     # say where: the trial is deterministic, a rerun fails there too
+                raise SimulationError(
+                    f"{cond.name} seed {seed} on {spec.name}, episode {t} of {n} (bootstrap included): {exc}; "
+                    f"its motor vector: [{', '.join(repr(float(v)) for v in np.asarray(plan.m))}]"
+                ) from exc
             learner.learn(plan, plan.m, s)
             M[t] = plan.m
             S[t] = s
