@@ -2,8 +2,9 @@
 
 It is the fidelity oracle of the MuJoCo world and a fast back end. The rules of
 docs/model.md#the-world are written once, as plain Python over one episode (``_episode``),
-and compiled by numba: the learner's one episode per call and the batch (a loop over the
-same function) run the same code. tests/test_kinematic_rules.py checks it against a
+and compiled ahead of time (hacob_mj/compiled.py): the learner's one episode per call and
+the batch (a loop over the same function) run the same code; the kernels read no constant
+of another module (the geometry and the outcome's slots are arguments). tests/test_kinematic_rules.py checks it against a
 vectorised numpy restatement of the rules, bit for bit.
 
 Bits: the cosines and sines come from numpy (which may use its own vectorised routines,
@@ -15,6 +16,7 @@ a multiply and an add unless asked to).
 from __future__ import annotations
 
 import numpy as np
+
 from ..compiled import kernel, kernels
 from ..dmp import DEFAULT_DMP, N_STEPS, check_bounds, checked_commands, clip_value, dmp_set, rollout_into
 from . import planar_spec as P
@@ -162,7 +164,7 @@ def _episode(grip: np.ndarray, cos: np.ndarray, sin: np.ndarray, geo: np.ndarray
     # the outcome: hand x, y, gripper, the magnets at the sample steps; the final ball, its
     # box (the first that contains it, 1-10; 0 if none) and the clipped distance to the
     # nearest box centre
-    n_k = 3
+    n_k = slots.shape[0] - 11                          # the sample steps, before 7 + 4 slots
     for j in range(n_k):
         t = slots[j]
         row[slots[n_k] + j] = hand[t, 0]
@@ -175,12 +177,14 @@ def _episode(grip: np.ndarray, cos: np.ndarray, sin: np.ndarray, geo: np.ndarray
     row[slots[f]], row[slots[f + 1]] = bx, by
     box = 0
     dist = np.inf
-    for b in range((geo.shape[0] - _G_BOXES) // 6):
+    n_boxes = (geo.shape[0] - _G_BOXES) // 6           # 4 bounds and a centre per box
+    centres = _G_BOXES + 4 * n_boxes
+    for b in range(n_boxes):
         x0, y0 = geo[_G_BOXES + 4 * b], geo[_G_BOXES + 4 * b + 1]
         x1, y1 = geo[_G_BOXES + 4 * b + 2], geo[_G_BOXES + 4 * b + 3]
         if box == 0 and x0 <= bx <= x1 and y0 <= by <= y1:
             box = b + 1
-        dx, dy = bx - geo[_G_CENTRES + 2 * b], by - geo[_G_CENTRES + 2 * b + 1]
+        dx, dy = bx - geo[centres + 2 * b], by - geo[centres + 2 * b + 1]
         dist = min(dist, np.sqrt(dx * dx + dy * dy))
     row[slots[f + 2]] = float(box)
     row[slots[f + 3]] = min(dist_clip, dist)
