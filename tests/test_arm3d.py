@@ -418,7 +418,7 @@ def test_joint_targets_ramp_then_hold_the_command(world):
     cmd = world.actuator_commands(FAST_TURN_M[None])[0]
     world._fill_controls(cmd)
     rows = world._commands_by_step                     # (50, 12, nu)
-    joints = world._ramp_act
+    joints = world._ramp.actuators
     assert joints.tolist() == [0, 1, 2, 3]             # the arm's hinges; not the fingers
     w = np.arange(1, 11) / 10
     for t in (0, 24, 25):

@@ -78,6 +78,31 @@ def ramp_weights(ramp: int, substeps: int) -> np.ndarray:
     return w
 
 
+class JointRamp:
+    """The joint-target ramp a model declares, as the episode runner and the dm_control task
+    both apply it: the hinge actuators, the commands that hold them at their rest angles (a
+    hinge servo's target is pi * command; the previous command of step 0) and each
+    substep's weight (``ramp_weights``)."""
+
+    def __init__(self, model: mujoco.MjModel, ramp: int, substeps: int):
+        joints = model.actuator_trnid[:, 0]
+        self.actuators = np.flatnonzero(model.jnt_type[joints] == mujoco.mjtJoint.mjJNT_HINGE)
+        self.rest = model.qpos0[model.jnt_qposadr[joints[self.actuators]]] / np.pi
+        self.weights = ramp_weights(ramp, substeps)[:, None]
+
+    def rows(self, prev: np.ndarray, cur: np.ndarray) -> np.ndarray:
+        """Each substep's targets (1 - w) prev + w cur of the ramped actuators: prev, cur
+        (..., n) -> (..., substeps, n)."""
+        w = self.weights
+        return (1.0 - w) * prev[..., None, :] + w * cur[..., None, :]
+
+
+def joint_ramp(model: mujoco.MjModel) -> JointRamp | None:
+    """The model's ``JointRamp``, or None if it declares none."""
+    ramp = ramp_substeps_of(model)
+    return None if ramp is None else JointRamp(model, ramp, substeps_of(model))
+
+
 def actuator_map(model: mujoco.MjModel, commands: dict[str, int]) -> np.ndarray:
     """For each actuator of the model (in order), the index of its command."""
     order = np.full(model.nu, -1)
@@ -147,16 +172,12 @@ class MujocoToolWorld(World):
         self._commands_by_step = self._inputs[0, :, :self.model.nu]
         self._commands_by_step.shape = (N_STEPS, self.substeps, self.model.nu)   # (never a copy)
         self.command_of_actuator = actuator_map(self.model, commands)
-        # the joint-target ramp, if the MJCF declares one: the hinge actuators, the command
-        # that holds each at its rest angle (a hinge servo's target is pi * command), each
-        # substep's weight, and a buffer for the previous steps' commands
+        # the joint-target ramp, if the MJCF declares one, and a buffer for the previous
+        # steps' commands
         self.ramp_substeps = ramp_substeps_of(self.model)
-        if self.ramp_substeps is not None:
-            joints = self.model.actuator_trnid[:, 0]
-            self._ramp_act = np.flatnonzero(self.model.jnt_type[joints] == mujoco.mjtJoint.mjJNT_HINGE)
-            self._ramp_rest = self.model.qpos0[self.model.jnt_qposadr[joints[self._ramp_act]]] / np.pi
-            self._ramp_w = ramp_weights(self.ramp_substeps, self.substeps)[None, :, None]
-            self._ramp_prev = np.empty((N_STEPS, len(self._ramp_act)))
+        self._ramp = joint_ramp(self.model)
+        if self._ramp is not None:
+            self._ramp_prev = np.empty((N_STEPS, len(self._ramp.actuators)))
         self.n_dmps = int(max(commands.values())) + 1
         check_bounds(spec.motor_low, spec.motor_high, spec.name)
         self.dmp = dmp_set(spec.dmp or DEFAULT_DMP)
@@ -337,13 +358,13 @@ class MujocoToolWorld(World):
         substep weight w (``ramp_weights``; c[-1]: the rest angles)."""
         rows = self._commands_by_step
         rows[:] = ctrl_traj[:, None, :]
-        if self.ramp_substeps is not None:
-            cur = ctrl_traj[:, self._ramp_act]
+        if self._ramp is not None:
+            act = self._ramp.actuators
+            cur = ctrl_traj[:, act]
             prev = self._ramp_prev
-            prev[0] = self._ramp_rest
+            prev[0] = self._ramp.rest
             prev[1:] = cur[:-1]
-            w = self._ramp_w
-            rows[:, :, self._ramp_act] = (1.0 - w) * prev[:, None, :] + w * cur[:, None, :]
+            rows[:, :, act] = self._ramp.rows(prev, cur)
 
     def _control_step(self, t: int) -> None:
         """The physics of control step ``t`` from the current state, its command in

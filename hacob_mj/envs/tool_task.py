@@ -39,7 +39,7 @@ from dm_env import specs
 
 from ..dmp import N_STEPS
 from .mujoco_rules import RuleConfig, ToolRules
-from .mujoco_world import actuator_map, ramp_substeps_of, ramp_weights, substeps_of
+from .mujoco_world import actuator_map, joint_ramp, substeps_of
 from .layout import OutcomeLayout
 from .spec import WorldSpec
 
@@ -131,16 +131,10 @@ class ToolTask(control.Task):
         self.joint_names = tuple(mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) for j in joints)
         self._qpos = np.array([model.jnt_qposadr[j] for j in joints])
         self._qvel = np.array([model.jnt_dofadr[j] for j in joints])
-        # the joint-target ramp, as MujocoToolWorld applies it: the hinge actuators, their
-        # rest commands (the previous command of step 0) and each substep's weight
-        ramp = ramp_substeps_of(model)
-        self._ramp_act = None
-        if ramp is not None:
-            targets = model.actuator_trnid[:, 0]
-            self._ramp_act = np.flatnonzero(model.jnt_type[targets] == mujoco.mjtJoint.mjJNT_HINGE)
-            self._ramp_rest = model.qpos0[model.jnt_qposadr[targets[self._ramp_act]]] / np.pi
-            self._ramp_w = ramp_weights(ramp, substeps_of(model))[:, None]
-            self._ramp_prev = self._ramp_rest.copy()
+        # the joint-target ramp, as MujocoToolWorld applies it (mujoco_world.JointRamp)
+        self._ramp = joint_ramp(model)
+        if self._ramp is not None:
+            self._ramp_prev = self._ramp.rest.copy()
         self._samples = [dict.fromkeys(self.spec.layout.sampled, 0.0) for _ in self.sample_steps]
 
     # ------------------------------------------------------------------ dm_control API
@@ -153,11 +147,11 @@ class ToolTask(control.Task):
         """Rest state of everything (physics.reset_context has already reset MjData)."""
         self.rules(physics).reset()
         self._t = 0
-        if self._ramp_act is not None:
+        if self._ramp is not None:
             if not isinstance(physics, RampedPhysics):
                 raise TypeError("this model ramps its joint targets across the substeps (hacob_ramp_substeps): "
                                 "its physics must be a tool_task.RampedPhysics (tool_environment builds one)")
-            self._ramp_prev = self._ramp_rest.copy()
+            self._ramp_prev = self._ramp.rest.copy()
 
     def before_step(self, action, physics):
         action = np.asarray(action, dtype=float)
@@ -172,11 +166,11 @@ class ToolTask(control.Task):
             raise TypeError("the task's control step runs in its physics' step: the physics must be a "
                             "tool_task.RampedPhysics (tool_environment builds one)")
         physics.control = (rules, ctrl)         # run by physics.step: ToolRules.control_step
-        if self._ramp_act is not None:          # each substep's targets, as the world's
-            w = self._ramp_w
-            rows = np.repeat(ctrl[None], len(w), axis=0)
-            cur = ctrl[self._ramp_act]
-            rows[:, self._ramp_act] = (1.0 - w) * self._ramp_prev[None, :] + w * cur[None, :]
+        if self._ramp is not None:              # each substep's targets, as the world's
+            act = self._ramp.actuators
+            rows = np.repeat(ctrl[None], len(self._ramp.weights), axis=0)
+            cur = ctrl[act]
+            rows[:, act] = self._ramp.rows(self._ramp_prev, cur)
             physics.substep_controls = rows
             self._ramp_prev = cur
 
