@@ -42,10 +42,8 @@ def geometry() -> np.ndarray:
 
 # offsets into the geometry vector
 _G_SEG, _G_RADII, _G_LEN, _G_HANDLE, _G_MAGNET, _G_BALL, _G_BOXES = 0, 3, 6, 8, 12, 16, 18
-_G_CENTRES = _G_BOXES + 4 * len(P.BOXES)
 GEOMETRY = geometry()
-N_BOXES = len(P.BOXES)
-assert GEOMETRY.shape == (_G_CENTRES + 2 * N_BOXES,) and len(P.STICKS) == 2
+assert GEOMETRY.shape == (_G_BOXES + 6 * len(P.BOXES),) and len(P.STICKS) == 2   # then 4 bounds + a centre per box
 
 
 def _slots() -> np.ndarray:
