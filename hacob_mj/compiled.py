@@ -50,7 +50,9 @@ def kernel(arg=None):
             _EXPORTS.setdefault(func.__module__, []).append((func.__name__, signature))
         if _BUILDING:
             from numba import njit
-            return njit(func)
+            # helpers are inlined into their callers: a call that passes arrays costs
+            # reference counting per call, more than a small helper's work
+            return njit(func) if signature is not None else njit(inline="always")(func)
         return func
     if callable(arg):
         return mark(arg)

@@ -19,6 +19,12 @@ from .nn_index import ExactIndex
 from .prefix_knn import prefix_knn_blocks
 
 
+def _mean(values: np.ndarray) -> float:
+    """``np.mean`` of a non-empty 1-D float64 array, to the bit (its sum over the count),
+    without its wrappers: once per scored goal."""
+    return float(values.sum() / values.shape[0])
+
+
 class ScoredGoals:
     """Goal sampling, competence and the scored goals' competences, shared by the measures
     (the base of an interest measure: docs/extending.md, "Adding a curiosity rule")."""
@@ -110,7 +116,7 @@ class InterestModel(ScoredGoals):
         stored, of the last ``window`` ones; 0 with none."""
         n = len(self)
         if n > self.k:
-            return float(np.mean(self._c[self._goals.knn(goal, self.k)]))
+            return _mean(self._c[self._goals.knn(goal, self.k)])
         return self._expected_few(n)
 
     def _expected_few(self, n: int) -> float:
@@ -140,7 +146,7 @@ class InterestModel(ScoredGoals):
         near = (row for block in blocks for row in block)
         interest, c = self._interest, self._c
         for j in pending.tolist():
-            expected = float(np.mean(c[next(near)])) if j > self.k else self._expected_few(j)
+            expected = _mean(c[next(near)]) if j > self.k else self._expected_few(j)
             interest += (abs(float(c[j]) - expected) - interest) / self.rate
             self._trajectory.append(interest)
         self._interest = interest

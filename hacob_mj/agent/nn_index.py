@@ -353,7 +353,8 @@ def _tree_build(p, first, stop, perm, nodes, boxes) -> int:
 @kernel
 def _offer(dist, ids, count, k, d, i) -> int:
     """Insert (d, i) among the ``count`` best kept in (dist, ids), sorted by (distance, id),
-    keeping at most k. Returns the new count."""
+    keeping at most k. Returns the new count. Callers first drop a d above ``_worst``
+    themselves: the same test, much cheaper in their loop than a call that makes it."""
     if count == k and (d > dist[k - 1] or (d == dist[k - 1] and i > ids[k - 1])):
         return count
     at = count if count < k else k - 1
@@ -366,50 +367,57 @@ def _offer(dist, ids, count, k, d, i) -> int:
 
 
 @kernel
+def _worst(dist, count, k) -> float:
+    """The distance above which ``_offer`` keeps nothing: the k-th kept, inf before k."""
+    return dist[k - 1] if count == k else np.inf
+
+
+@kernel
+def _box_gap(boxes, node, x) -> float:
+    """Squared distance from x to node's bounding box (0 inside)."""
+    gap = 0.0
+    for j in range(x.shape[0]):
+        g = boxes[node, 0, j] - x[j]
+        if g < 0.0:
+            g = x[j] - boxes[node, 1, j]
+        if g > 0.0:
+            gap += g * g
+    return gap
+
+
+@kernel
 def _tree_search(p, x, perm, nodes, boxes, dist, ids, count, k) -> int:
-    """Offer every point of the tree that can be among the k best to (dist, ids)."""
-    d = x.shape[0]
+    """Offer every point of the tree that can be among the k best to (dist, ids): depth
+    first, the child whose box is nearer x first, a node skipped when its box is farther
+    than the k-th best by more than ``_PRUNE`` (each box's gap computed once, when its
+    parent is opened)."""
     stack = np.empty(128, dtype=np.int64)
-    stack[0] = 0
+    gaps = np.empty(128)
+    stack[0], gaps[0] = 0, _box_gap(boxes, 0, x)
     top = 1
+    worst = _worst(dist, count, k)
     while top > 0:
         top -= 1
         node = stack[top]
-        gap = 0.0
-        for j in range(d):
-            g = boxes[node, 0, j] - x[j]
-            if g < 0.0:
-                g = x[j] - boxes[node, 1, j]
-            if g > 0.0:
-                gap += g * g
-        if count == k and gap > dist[k - 1] * (1.0 + _PRUNE):
+        if gaps[top] > worst * (1.0 + _PRUNE):
             continue
         left = nodes[node, 2]
         if left < 0:
             for t in range(nodes[node, 0], nodes[node, 1]):
                 i = perm[t]
-                count = _offer(dist, ids, count, k, _sqdist_one(p, i, x), i)
+                di = _sqdist_one(p, i, x)
+                if di <= worst:
+                    count = _offer(dist, ids, count, k, di, i)
+                    worst = _worst(dist, count, k)
             continue
         right = nodes[node, 3]
-        # the nearer child last on the stack: searched first
-        if _nearer_right(boxes, left, right, x):
-            stack[top], stack[top + 1] = left, right
+        gl, gr = _box_gap(boxes, left, x), _box_gap(boxes, right, x)
+        if gr < gl:                       # the nearer child last on the stack: searched first
+            stack[top], gaps[top], stack[top + 1], gaps[top + 1] = left, gl, right, gr
         else:
-            stack[top], stack[top + 1] = right, left
+            stack[top], gaps[top], stack[top + 1], gaps[top + 1] = right, gr, left, gl
         top += 2
     return count
-
-
-@kernel
-def _nearer_right(boxes, left, right, x) -> bool:
-    """Whether x is nearer the right child's box centre than the left's (search order only)."""
-    dl = dr = 0.0
-    for j in range(x.shape[0]):
-        cl = 0.5 * (boxes[left, 0, j] + boxes[left, 1, j]) - x[j]
-        cr = 0.5 * (boxes[right, 0, j] + boxes[right, 1, j]) - x[j]
-        dl += cl * cl
-        dr += cr * cr
-    return dr < dl
 
 
 @kernel("i8(f8[:, :], f8[:], i8, i8[:], i8[:, :], f8[:, :, :], i8[:], i8[:, :], f8[:, :, :], i8, i8, i8[:])")
@@ -419,9 +427,12 @@ def _knn(p, x, k, perm0, nodes0, boxes0, perm1, nodes1, boxes1, buffer_start, n,
     and the rows [buffer_start, n) scanned. Returns how many (min(k, n))."""
     dist = np.empty(k)
     ids = np.empty(k, dtype=np.int64)
-    count = 0
+    count, worst = 0, np.inf
     for i in range(buffer_start, n):
-        count = _offer(dist, ids, count, k, _sqdist_one(p, i, x), i)
+        di = _sqdist_one(p, i, x)
+        if di <= worst:
+            count = _offer(dist, ids, count, k, di, i)
+            worst = _worst(dist, count, k)
     if perm0.shape[0]:
         count = _tree_search(p, x, perm0, nodes0, boxes0, dist, ids, count, k)
     if perm1.shape[0]:
@@ -506,15 +517,21 @@ def _scan_knn(pt, sq, p, n, x, sq_max, k, approx, out) -> int:
     _scan_filter(pt, sq, n, x, approx)
     top = np.empty(k)
     ids = np.empty(k, dtype=np.int64)
-    count = 0
+    count, worst = 0, np.inf
     for i in range(n):                       # the k least approx values: the k-th
-        count = _offer(top, ids, count, k, np.float64(approx[i]), i)
+        a = np.float64(approx[i])
+        if a <= worst:
+            count = _offer(top, ids, count, k, a, i)
+            worst = _worst(top, count, k)
     limit = _scan_margin(top[count - 1], x, sq_max)
     dist = np.empty(k)
-    count = 0
+    count, worst = 0, np.inf
     for i in range(n):
         if approx[i] <= limit:
-            count = _offer(dist, ids, count, k, _sqdist_one(p, i, x), i)
+            di = _sqdist_one(p, i, x)
+            if di <= worst:
+                count = _offer(dist, ids, count, k, di, i)
+                worst = _worst(dist, count, k)
     for j in range(count):
         out[j] = ids[j]
     return count
