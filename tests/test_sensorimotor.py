@@ -105,6 +105,20 @@ def test_exploration_noise_sent_as_is_or_clipped():
     assert np.array_equal(exact.inverse([1.0, 1.0], rng), [0.0, 0.5, -0.5, 0.999])
 
 
+def test_exploration_noise_is_rng_normal_to_the_bit():
+    # the 2016 learner drew the noise as normal(0, sigma); the draws, their bits and the
+    # generator's state after them must stay those of numpy's normal
+    sigma = np.array([0.02, 0.013, 1e-3, 0.02])
+    sm = model(noise=sigma)
+    sm.add([0.3, -0.0, -0.5, 0.999], [0.0, 0.0])
+    a, b = np.random.default_rng(7), np.random.default_rng(7)
+    for _ in range(2000):
+        got = sm.inverse([0.0, 0.0], a)
+        want = np.array([0.3, -0.0, -0.5, 0.999]) + b.normal(0.0, sigma)
+        assert got.tobytes() == want.tobytes()
+    assert a.random() == b.random()
+
+
 def test_bad_shapes_and_tie_rule():
     sm = model()
     with pytest.raises(ValueError, match="shapes"):
