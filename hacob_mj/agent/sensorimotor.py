@@ -159,6 +159,8 @@ class SensorimotorModel:
         the bulk's if any tied row is in the bulk, else the buffer's; among several tied
         rows of that part, the one its KD-tree returns."""
         nb, members = self._nb, self._members
+        if len(uids) == 1 and len(members[uids[0]]) == 1:
+            return members[uids[0]][0]             # one tied row, in whichever part
         in_bulk = [(u, bisect_left(members[u], nb)) for u in uids]
         n_bulk = sum(c for _, c in in_bulk)
         if n_bulk == 1:
