@@ -92,8 +92,8 @@ def test_a_two_worker_suite_and_a_ray_suite_on_them(outside):
 
 
 def test_a_world_registered_at_run_time_is_refused_before_running(tmp_path, monkeypatch):
-    from hacob_mj.envs import _WORLDS
-    monkeypatch.setitem(_WORLDS, "my_world", _WORLDS["planar_tools_kinematic"])
+    from hacob_mj.envs import registry
+    monkeypatch.setitem(registry._WORLDS, "my_world", registry._WORLDS["planar_tools_kinematic"])
     (tmp_path / "s.toml").write_text('world = "my_world"\niterations = 5\ntrials = 1\nconditions = ["H-RMB"]\n')
     suite = load_suite(tmp_path / "s.toml")            # known here ...
     with pytest.raises(ValueError, match="registered in this process.*import path"):

@@ -7,7 +7,9 @@ import pytest
 
 from hacob_mj import envs
 from hacob_mj.envs import planar_spec as P
-from hacob_mj.envs.mujoco_rules import PLANAR_RULES, RuleConfig, StickNames, ToolRules
+from hacob_mj.envs.mujoco_rules import ToolRules
+from hacob_mj.envs.rule_config import RuleConfig, StickNames
+from hacob_mj.envs.worlds.planar_tools import PLANAR_RULES
 from hacob_mj.envs.base import SimulationError
 from hacob_mj.envs.planar_mujoco import MujocoPlanarWorld
 from hacob_mj.paths import model_path
@@ -157,8 +159,8 @@ def test_the_shipped_models_pass_the_load_check_with_room():
 def test_one_model_serves_one_simulation(world):
     # rules on a second MjData of the same model would rewrite the first's weld poses
     with pytest.raises(ValueError, match="already has tool rules running on another MjData"):
-        ToolRules(world.model, mujoco.MjData(world.model))
-    from hacob_mj.envs.planar_task import make_environment
+        ToolRules(world.model, mujoco.MjData(world.model), PLANAR_RULES)
+    from hacob_mj.envs.planar_mujoco import make_environment
     env = make_environment()
     env.reset()
     with pytest.raises(ValueError, match="share_model=False"):

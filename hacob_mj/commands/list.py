@@ -78,8 +78,10 @@ def main(args) -> int:
     from ..agent.conditions import EXTRA
     from ..experiment.suite_file import load_suite, suite_names
 
-    print("worlds (and the DMP set that turns their motor parameters into commands):")
-    _table((name, f"[{envs.spec(name).dmp or 'no DMP'}] {text}") for name, text in envs.describe().items())
+    print("worlds ([the DMP set that turns their motor parameters into commands; their tags, "
+          "hacob_mj.envs.tagged(TAG)]):")
+    _table((name, f"[{envs.spec(name).dmp or 'no DMP'}; {', '.join(envs.tags(name)) or 'no tags'}] {text}")
+           for name, text in envs.describe().items())
     print("dm_control tasks (hacob_mj.envs.dm_env(NAME)):")
     _table(envs.describe_dm_envs().items())
     print("Gymnasium environments (import hacob_mj.gym; gymnasium.make(ID)):")

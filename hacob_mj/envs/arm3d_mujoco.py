@@ -1,4 +1,6 @@
-"""The 3-D tool-use world in MuJoCo: ``envs.load("arm3d_tools")``.
+"""The 3-D tool-use world in MuJoCo: ``envs.load("arm3d_tools")``, and its dm_control task,
+``envs.dm_env("arm3d_tools")`` (``make_environment``). Its MJCF, actuator map, rule
+configuration and registry entry are ``worlds.arm3d_tools``'.
 
 15 motor parameters drive 5 DMPs (yaw, three pitch joints, gripper); the episode loop
 and the stability checks are ``MujocoToolWorld``'s, the grasp / release / magnet rules
@@ -15,7 +17,6 @@ measures the turns that ramp has to spread.
 """
 from __future__ import annotations
 
-from dataclasses import replace
 from pathlib import Path
 
 import mujoco
@@ -24,15 +25,11 @@ import numpy as np
 from ..dmp import DEFAULT_DMP
 from ..paths import model_path
 from . import arm3d_spec as A
-from .mujoco_rules import PLANAR_RULES, RuleConfig, ToolRules
+from .mujoco_rules import ToolRules
 from .mujoco_world import MujocoToolWorld
-
-MODEL_FILE = "arm3d_tools.xml"
-# actuator name -> index of the DMP dimension (4 joints + gripper) it follows
-ACTUATOR_COMMANDS = {"joint1": 0, "joint2": 1, "joint3": 2, "joint4": 3, "gripper": 4, "gripper_right": 4}
-
-# the planar names (the MJCF uses the same ones), with the 3-D thresholds
-ARM3D_RULES = replace(PLANAR_RULES, grasp_radius=A.GRASP_RADIUS, magnet_radius=A.MAGNET_RADIUS)
+from .rule_config import RuleConfig
+from .spec import WorldSpec
+from .worlds.arm3d_tools import ACTUATOR_COMMANDS, ARM3D_RULES, MODEL_FILE
 
 
 def hand_turns(M: np.ndarray, dmp: str = DEFAULT_DMP, first_step: int = 2) -> np.ndarray:
@@ -88,14 +85,30 @@ class FreeStickRules(ToolRules):
 
 
 class MujocoArm3DWorld(MujocoToolWorld):
-    """The 3-D world. ``xml_path`` selects another MJCF with the same names."""
+    """The 3-D world. ``xml_path`` selects another MJCF with the same names; ``spec``, when
+    given, is the world's spec instead of ``arm3d_spec(name, dmp)`` (a variant's)."""
 
     def __init__(self, name: str = "arm3d_tools", xml_path: str | Path | None = None,
-                 rules: RuleConfig = ARM3D_RULES, dmp: str = DEFAULT_DMP):
-        super().__init__(A.arm3d_spec(name, dmp), xml_path if xml_path is not None else model_path(MODEL_FILE),
+                 rules: RuleConfig = ARM3D_RULES, dmp: str = DEFAULT_DMP, spec: WorldSpec | None = None):
+        super().__init__(spec if spec is not None else A.arm3d_spec(name, dmp),
+                         xml_path if xml_path is not None else model_path(MODEL_FILE),
                          rules, ACTUATOR_COMMANDS, rules_class=FreeStickRules)
 
     def _finish_batch(self, out: np.ndarray) -> None:
         box, dist = A.box_outcome(out[:, A.OBJECT])
         out[:, A.LAYOUT.index("box")] = box
         out[:, A.LAYOUT.index("dist")] = dist
+
+
+def make_environment(xml_path: str | Path | None = None, flat_observation: bool = False,
+                     spec: WorldSpec | None = None):
+    """The 3-D world as a ``dm_control.rl.control.Environment`` (50 control steps), on
+    ``spec`` (a variant's; by default ``arm3d_tools``'): an action is the 5 commands of
+    one control step (yaw and three pitch joint targets in units of pi, and the gripper:
+    open when >= 0), and the last step's ``outcome`` is the world's 35-value outcome. The
+    hand's orientation is observed as ``hand_axis`` (``tool_task``)."""
+    from .tool_task import ToolTask, tool_environment      # dm_control: for the task only
+    task = ToolTask(spec if spec is not None else A.arm3d_spec(), ARM3D_RULES, FreeStickRules,
+                    ACTUATOR_COMMANDS, A.box_outcome,
+                    origin=(0.0, 0.0, A.SHOULDER_HEIGHT), reach=A.REACH + max(stick[0] for stick in A.STICKS))
+    return tool_environment(task, xml_path if xml_path is not None else model_path(MODEL_FILE), flat_observation)

@@ -21,6 +21,7 @@ from ..compiled import kernel, kernels
 from ..dmp import DEFAULT_DMP, N_STEPS, check_bounds, checked_commands, clip_value, dmp_set, rollout_into
 from . import planar_spec as P
 from .base import World
+from .spec import WorldSpec
 
 
 def wrap(angle: np.ndarray) -> np.ndarray:
@@ -270,14 +271,20 @@ def simulate(traj: np.ndarray) -> dict[str, np.ndarray]:
 class KinematicPlanarWorld(World):
     """envs.load("planar_tools_kinematic"); ``clip_commands=False`` is the variant
     "planar_tools_kinematic_unclipped" (joint commands are not clipped to [-1, 1]);
-    ``dmp`` names the DMP parameter set (``hacob_mj.dmp.DMP_SETS``)."""
+    ``dmp`` names the DMP parameter set (``hacob_mj.dmp.DMP_SETS``). ``spec``, when given,
+    is the world's spec instead of ``planar_spec(name, dmp)`` (its registry entry's, which
+    names the world and its set); the compiled rules write the planar layout, so it must
+    have that layout."""
 
     def __init__(self, name: str = "planar_tools_kinematic", clip_commands: bool = True,
-                 dmp: str = DEFAULT_DMP):
-        self.spec = P.planar_spec(name, dmp)
-        check_bounds(self.spec.motor_low, self.spec.motor_high, name)
+                 dmp: str = DEFAULT_DMP, spec: WorldSpec | None = None):
+        self.spec = spec if spec is not None else P.planar_spec(name, dmp)
+        if self.spec.layout != P.LAYOUT:
+            raise ValueError(f"world {self.spec.name!r}: the kinematic rules write the planar outcome layout "
+                             "(planar_spec.LAYOUT); its spec has another")
+        check_bounds(self.spec.motor_low, self.spec.motor_high, self.spec.name)
         self.clip_commands = bool(clip_commands)
-        self.dmp = dmp_set(dmp)
+        self.dmp = dmp_set(dmp if spec is None else spec.dmp or DEFAULT_DMP)   # dmp: a set's name or a DmpSet
 
     def _trajectories(self, M: np.ndarray) -> np.ndarray:
         """The (n, 50, 4) commands of validated, clipped motor parameters M (n, 12)."""

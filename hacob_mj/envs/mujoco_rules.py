@@ -1,7 +1,7 @@
 """The grasp / release / magnet rules of docs/model.md#the-world on a live MuJoCo simulation.
 
-One implementation, used by the fast episode runner (``planar_mujoco``) and by the
-dm_control task (``planar_task``). Every decision is made from simulated positions
+One implementation, used by the fast episode runner (``mujoco_world``) and by the
+dm_control task (``tool_task``). Every decision is made from simulated positions
 (``site_xpos``, ``xpos``, ``xmat``) and every effect is a weld equality constraint switched
 in ``data.eq_active``; the kinematic model is never consulted.
 
@@ -20,9 +20,10 @@ Within one control step the order is the kinematic model's (``kinematic.simulate
    and the first within the magnet radius catches the ball (placed on the magnet, welded)
    for the rest of the episode.
 
-The rules know only names and thresholds (``RuleConfig``); distances are 3-D. Placing a
-stick and stopping a released one are methods a subclass may override (the planar
-versions rotate about z and translate; a 3-D world with free joints overrides them).
+The rules know only names and thresholds (``rule_config.RuleConfig``, each world's from
+its module in ``envs.worlds``); distances are 3-D. Placing a stick and stopping a
+released one are methods a subclass may override (the planar versions rotate about z and
+translate; a 3-D world with free joints overrides them).
 
 A weld is switched on holding the bodies as they are, and MuJoCo keeps that relative pose
 in the *model* (``eq_data``): per-episode state in the MjModel. So is one option: when the
@@ -38,51 +39,12 @@ from __future__ import annotations
 
 import math
 import weakref
-from dataclasses import dataclass
 from math import dist
 
 import mujoco
 import numpy as np
 
-from . import planar_spec
-
-
-@dataclass(frozen=True)
-class StickNames:
-    """MJCF names of one stick: its body, handle and magnet sites, and its two welds
-    (gripper -> stick, stick -> ball). ``magnet_weld`` None: no magnet (a world whose
-    sticks move the ball by contact; then no stick has one)."""
-
-    body: str
-    handle_site: str
-    magnet_site: str
-    grasp_weld: str
-    magnet_weld: str | None
-
-
-@dataclass(frozen=True)
-class RuleConfig:
-    """Names and thresholds the rules need; nothing else about the world."""
-
-    gripper_site: str                 # the hand; its x axis is the direction a stick takes
-    gripper_actuator: str             # its command's sign is the gripper state
-    sticks: tuple[StickNames, ...]    # in checking order (stick 1 before stick 2)
-    ball_body: str
-    # the planar world's thresholds by default, from its spec (a world with others, the
-    # 3-D one, gives its own: arm3d_mujoco.ARM3D_RULES)
-    grasp_radius: float = planar_spec.GRASP_RADIUS
-    magnet_radius: float = planar_spec.MAGNET_RADIUS
-
-
-PLANAR_RULES = RuleConfig(
-    gripper_site="gripper",
-    gripper_actuator="gripper",
-    sticks=(
-        StickNames("stick1", "handle1", "magnet1", "grasp1", "magnet1"),
-        StickNames("stick2", "handle2", "magnet2", "grasp2", "magnet2"),
-    ),
-    ball_body="ball",
-)
+from .rule_config import RuleConfig
 
 
 # MjModel -> (a weak reference to) the MjData whose rules write its eq_data
@@ -139,7 +101,7 @@ class ToolRules:
     the ball, -1 while free).
     """
 
-    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, config: RuleConfig = PLANAR_RULES):
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, config: RuleConfig):
         claim_model(model, data)
         self.model, self.data, self.config = model, data, config
         self.gripper_site = _id(model, mujoco.mjtObj.mjOBJ_SITE, config.gripper_site, "site")

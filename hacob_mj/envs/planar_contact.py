@@ -1,4 +1,5 @@
 """The planar world with tool use through contact: ``envs.load("planar_tools_contact")``.
+Its MJCF, rule configuration and registry entry are ``worlds.planar_tools_contact``'.
 
 The arm, gripper, DMP commands, sticks and grasp are ``planar_tools``' (this class is a
 ``MujocoPlanarWorld`` on another MJCF, ``models/planar_tools_contact.xml``); the ball is
@@ -21,7 +22,6 @@ within the arm's reach, or whose damping cannot bring the ball to rest within th
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 from pathlib import Path
 
 import mujoco
@@ -29,11 +29,10 @@ import numpy as np
 
 from ..dmp import DEFAULT_DMP, N_STEPS
 from ..paths import model_path
-from .mujoco_rules import PLANAR_RULES, RuleConfig
 from .planar_mujoco import MujocoPlanarWorld
-
-MODEL_FILE = "planar_tools_contact.xml"
-CONTACT_RULES = replace(PLANAR_RULES, sticks=tuple(replace(s, magnet_weld=None) for s in PLANAR_RULES.sticks))
+from .rule_config import RuleConfig
+from .spec import WorldSpec
+from .worlds.planar_tools_contact import CONTACT_RULES, MODEL_FILE
 CONTROL_STEP = 0.04                   # s, the DMP dt
 # The fastest a point of a held stick moves (m/s): measured on the joint paths the ramp
 # produces, over 100 000 random motor vectors (forestier2017, the fastest DMP set; as if
@@ -190,12 +189,13 @@ def check_contact_model(model: mujoco.MjModel, data: mujoco.MjData, rules, where
 
 class MujocoContactWorld(MujocoPlanarWorld):
     """The planar world whose sticks push the ball. ``xml_path`` selects another MJCF
-    (same names). ``settle_steps``: the control steps the last episode stepped on;
-    ``unsettled``: the episodes that reached ``SETTLE_LIMIT`` still moving."""
+    (same names), ``spec`` another spec (``MujocoPlanarWorld``'s). ``settle_steps``: the
+    control steps the last episode stepped on; ``unsettled``: the episodes that reached
+    ``SETTLE_LIMIT`` still moving."""
 
     def __init__(self, name: str = "planar_tools_contact", xml_path: str | Path | None = None,
-                 rules: RuleConfig = CONTACT_RULES, dmp: str = DEFAULT_DMP):
-        super().__init__(name, xml_path if xml_path is not None else model_path(MODEL_FILE), rules, dmp)
+                 rules: RuleConfig = CONTACT_RULES, dmp: str = DEFAULT_DMP, spec: WorldSpec | None = None):
+        super().__init__(name, xml_path if xml_path is not None else model_path(MODEL_FILE), rules, dmp, spec)
         if abs(self.substeps * self.model.opt.timestep - CONTROL_STEP) > 1e-12:
             raise ValueError(f"{self.xml_path}: {self.substeps} substeps of {self.model.opt.timestep:.6g} s "
                              f"must make one control step of {CONTROL_STEP} s (the DMP dt)")

@@ -1,10 +1,18 @@
-"""The planar tool-use world simulated in MuJoCo: ``envs.load("planar_tools")``.
+"""The planar tool-use world simulated in MuJoCo: ``envs.load("planar_tools")``, and its
+dm_control task, ``envs.dm_env("planar_tools")`` (``make_environment``). Its MJCF,
+actuator map, rule configuration and registry entry are ``worlds.planar_tools``'.
 
 The episode loop is ``MujocoToolWorld``'s (12 motor parameters, 4 DMPs: 3 joints +
 gripper; the fast path the learner calls once per iteration: raw ``mujoco`` bindings,
 index arrays computed once, no per-step allocation), and so is the reading of the 25
 outcome values in ``planar_spec.LAYOUT`` (docs/model.md#the-world). This class names the MJCF
 and its actuators, computes the box and distance, and gives the records in the plane.
+
+The task steps the same MJCF under the same rules one control step at a time (``tool_task``):
+an action is the 4 commands of one control step (3 joint targets in units of pi, and the
+gripper: open when >= 0), an episode lasts 50 steps, and feeding the clipped DMP commands
+of motor parameters m step by step gives ``envs.load("planar_tools").execute(m)`` as the
+last step's ``outcome`` (it does not rerun an unstable episode, below).
 
 For rendering and inspection, ``world.model`` / ``world.data`` are the raw MuJoCo objects
 and ``world.run_episode(m, on_step)`` runs one episode calling ``on_step(t, model, data)``
@@ -35,12 +43,12 @@ from ..dmp import DEFAULT_DMP
 from ..paths import model_path
 from . import planar_spec as P
 from .base import SimulationError
-from .mujoco_rules import PLANAR_RULES, RuleConfig, ToolRules, rotate_about_z, translate_body
+from .mujoco_rules import ToolRules, rotate_about_z, translate_body
 from .mujoco_world import MujocoToolWorld
+from .rule_config import RuleConfig
+from .spec import WorldSpec
+from .worlds.planar_tools import ACTUATOR_COMMANDS, MODEL_FILE, PLANAR_RULES
 
-MODEL_FILE = "planar_tools.xml"
-# actuator name -> index of the command (3 joints + gripper) it receives
-ACTUATOR_COMMANDS = {"joint1": 0, "joint2": 1, "joint3": 2, "gripper": 3, "gripper_right": 3}
 _BOX, _DIST, _BALL = P.LAYOUT.index("box"), P.LAYOUT.index("dist"), P.LAYOUT.span("ball_x", "ball_y")
 
 
@@ -80,11 +88,14 @@ class PlanarRules(ToolRules):
 
 
 class MujocoPlanarWorld(MujocoToolWorld):
-    """The paper's 2D world in MuJoCo. ``xml_path`` selects another MJCF (same names)."""
+    """The paper's 2D world in MuJoCo. ``xml_path`` selects another MJCF (same names);
+    ``spec``, when given, is the world's spec instead of ``planar_spec(name, dmp)`` (a
+    variant's, from its registry entry: it names the world and its DMP set)."""
 
     def __init__(self, name: str = "planar_tools", xml_path: str | Path | None = None,
-                 rules: RuleConfig = PLANAR_RULES, dmp: str = DEFAULT_DMP):
-        super().__init__(P.planar_spec(name, dmp), xml_path if xml_path is not None else model_path(MODEL_FILE),
+                 rules: RuleConfig = PLANAR_RULES, dmp: str = DEFAULT_DMP, spec: WorldSpec | None = None):
+        super().__init__(spec if spec is not None else P.planar_spec(name, dmp),
+                         xml_path if xml_path is not None else model_path(MODEL_FILE),
                          rules, ACTUATOR_COMMANDS, rules_class=PlanarRules)
 
     def _episode(self, ctrl_traj, out, episode, on_step=None) -> None:
@@ -123,3 +134,15 @@ class MujocoPlanarWorld(MujocoToolWorld):
         rec["magnets"] = rec["magnets"][..., :2]
         rec["ball"] = rec["ball"][:, :2]
         return rec
+
+
+def make_environment(xml_path: str | Path | None = None, flat_observation: bool = False,
+                      spec: WorldSpec | None = None):
+    """The planar world as a ``dm_control.rl.control.Environment`` (50 control steps), on
+    ``spec`` (a variant's; by default ``planar_tools``'). The hand's orientation is
+    observed as ``hand_angle`` (``tool_task``)."""
+    from .tool_task import ToolTask, tool_environment      # dm_control: for the task only
+    task = ToolTask(spec if spec is not None else P.planar_spec("planar_tools"), PLANAR_RULES, ToolRules,
+                    ACTUATOR_COMMANDS, P.box_outcome,
+                    origin=(0.0, 0.0), reach=sum(P.SEGMENTS) + max(stick[0] for stick in P.STICKS))
+    return tool_environment(task, xml_path if xml_path is not None else model_path(MODEL_FILE), flat_observation)

@@ -19,7 +19,7 @@ their own on the observations (``hacob_mj.gym`` does, on goals in an outcome spa
 
 Observations (world coordinates; angles in units of pi, velocities in units of pi / s):
 ``joint_angles`` and ``joint_velocities`` of the arm, ``hand`` (the gripper site), the
-hand's orientation (planar: ``hand_angle``; 3-D: ``hand_axis``, see the subclasses),
+hand's orientation (planar: ``hand_angle``; 3-D: ``hand_axis``: ``hand_orientation``),
 ``gripper`` (the rules' state: +1 open, -1 closed, 0 before the first step), each stick's
 magnet, ``ball``, ``box`` and ``box_distance`` (as in the outcome), and ``outcome``: the
 world's outcome vector if the episode ended now (samples not yet reached hold the
@@ -85,30 +85,32 @@ class RampedPhysics(dm_mujoco.Physics):
 class ToolTask(control.Task):
     """Reset to rest, apply one step's commands, run the rules around each physics step.
 
-    ``dims`` is 2 (planar) or 3; the outcome is laid out by the spec's ``OutcomeLayout``
-    (docs/model.md#the-world): each per-step channel (hand position, gripper state, each
-    magnet's position) at the sample steps, then the ball's final position, the box and
-    the distance (``box_outcome`` of the ball)."""
+    A world's task is this class given the world's parts (its ``make_environment``): its
+    spec, whose ``OutcomeLayout`` lays out the outcome (docs/model.md#the-world: each
+    per-step channel, hand position, gripper state, each magnet's position, at the sample
+    steps, then the ball's final position, the box and the distance, ``box_outcome`` of
+    the ball); its rule configuration and rule class; which command each actuator follows;
+    and a ball that holds every position observed, ``reach`` around ``origin``: the hand
+    is within the arm's length of the shoulder, and a stick and the ball move only when
+    held (a stick at the hand, the ball on a magnet) and rest within that range too. The
+    origin's length is the world's dimension, 2 (planar) or 3, which also says how the
+    hand's orientation is observed (``hand_orientation``)."""
 
-    # set by each world's subclass: 2 or 3, and a ball that holds every position observed
-    # (``reach`` around ``origin``): the hand is within the arm's length of the shoulder;
-    # a stick and the ball move only when held (a stick at the hand, the ball on a
-    # magnet) and rest within that range too
-    dims: int
-    origin: tuple[float, ...]
-    reach: float
     flat_observation: bool = False     # set by tool_environment, for observation_spec
 
     def __init__(self, spec: WorldSpec, rules: RuleConfig, rules_class: type[ToolRules],
-                 commands: dict[str, int], box_outcome: BoxOutcome):
+                 commands: dict[str, int], box_outcome: BoxOutcome, origin: tuple[float, ...], reach: float):
         if spec.layout is None:
             raise ValueError(f"world {spec.name!r}: a task needs its spec's outcome layout")
+        if len(origin) not in (2, 3):
+            raise ValueError(f"world {spec.name!r}: the task's origin must be 2-D or 3-D; got {origin}")
         self.spec = spec
         self._config, self._rules_class = rules, rules_class
         self._commands = dict(commands)
         self.n_commands = int(max(commands.values())) + 1
         self.sample_steps = tuple(spec.layout.sample_steps)
         self._box_outcome = box_outcome
+        self.dims, self.origin, self.reach = len(origin), tuple(origin), float(reach)
         self._rules: ToolRules | None = None
 
     # ------------------------------------------------------------------ binding
@@ -240,10 +242,16 @@ class ToolTask(control.Task):
         return 0.0
 
     # ------------------------------------------------------------------ the outcome
-    def hand_orientation(self, axis: np.ndarray) -> dict[str, np.ndarray]:  # pragma: no cover
+    def hand_orientation(self, axis: np.ndarray) -> dict[str, np.ndarray]:
         """Observation entries for the hand's orientation, from the gripper site's x axis
-        (the direction a held stick points)."""
-        raise NotImplementedError
+        (the direction a held stick points): in the plane ``hand_angle``, the last
+        segment's absolute angle in units of pi, wrapped to [-1, 1)
+        (docs/model.md#the-world); in 3-D ``hand_axis``, the unit vector itself (a
+        direction, not one angle)."""
+        if self.dims == 3:
+            return {"hand_axis": axis.copy()}
+        angle = np.arctan2(axis[1], axis[0]) / np.pi
+        return {"hand_angle": np.array([(angle + 1.0) % 2.0 - 1.0])}
 
     def _channels(self) -> dict[str, float]:
         """This step's values of the layout's sampled channels, by name (``hand_x``,

@@ -1,5 +1,6 @@
 """Gymnasium environments of the tool-use worlds (the optional extra: ``pip install
-'hacob-mj[gym]'``); importing this package registers them.
+'hacob-mj[gym]'``); importing this package registers them: the ids each world's entry
+names (``envs.WorldEntry.gym``), and those of a world added later (``envs.add``).
 
     import gymnasium as gym
     import hacob_mj.gym                     # registers the ids below
@@ -25,24 +26,22 @@ try:
 except ImportError as err:  # pragma: no cover - exercised in a subprocess by the tests
     raise ImportError("hacob_mj.gym needs Gymnasium, an optional extra: pip install 'hacob-mj[gym]'") from err
 
-# id -> (entry point, default keyword arguments, what it is)
-ENVIRONMENTS = {
-    "hacob_mj/PlanarTools-v0": (
-        "hacob_mj.gym.episode_env:ToolsEpisodeEnv", {"world": "planar_tools"},
-        "one episode per step: action = the 12 motor parameters, achieved goal = the outcome"),
-    "hacob_mj/PlanarToolsSteps-v0": (
-        "hacob_mj.gym.steps_env:ToolsStepsEnv", {"world": "planar_tools"},
-        "50 control steps of 4 commands, proprioception observed, goal in an outcome space"),
-    "hacob_mj/Arm3DTools-v0": (
-        "hacob_mj.gym.episode_env:ToolsEpisodeEnv", {"world": "arm3d_tools"},
-        "one episode per step: action = the 15 motor parameters, achieved goal = the outcome"),
-    "hacob_mj/Arm3DToolsSteps-v0": (
-        "hacob_mj.gym.steps_env:ToolsStepsEnv", {"world": "arm3d_tools"},
-        "50 control steps of 5 commands, proprioception observed, goal in an outcome space"),
-}
+from .. import envs
 
-for _id, (_entry, _kwargs, _) in ENVIRONMENTS.items():
-    if _id not in gymnasium.registry:
-        gymnasium.register(_id, entry_point=_entry, kwargs=dict(_kwargs))
+# what runs each kind of id (envs.GYM_KINDS)
+ENTRY_POINTS = {"episode": "hacob_mj.gym.episode_env:ToolsEpisodeEnv", "steps": "hacob_mj.gym.steps_env:ToolsStepsEnv"}
+# id -> (entry point, default keyword arguments, what it is), from the worlds' entries
+ENVIRONMENTS: dict[str, tuple[str, dict, str]] = {}
 
-__all__ = ["ENVIRONMENTS"]
+
+def _register(entry: envs.WorldEntry) -> None:
+    """Register the Gymnasium ids of a world's entry (``envs.on_add``: every world's)."""
+    for env in entry.gym:
+        ENVIRONMENTS[env.id] = (ENTRY_POINTS[env.kind], {"world": entry.name}, env.description)
+        if env.id not in gymnasium.registry:
+            gymnasium.register(env.id, entry_point=ENTRY_POINTS[env.kind], kwargs={"world": entry.name})
+
+
+envs.on_add(_register)          # the worlds known now, and any added later
+
+__all__ = ["ENTRY_POINTS", "ENVIRONMENTS"]
