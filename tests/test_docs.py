@@ -22,6 +22,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ["docs/extending.md"]
 REQUIRED = {"docs/extending.md": ["A Gymnasium agent loop", "Adding a curiosity rule", "Adding a world",
+                                  "A planar world variant: one module plus its MJCF",
                                   "A world and a condition by import path"]}
 
 RUNS = "python"
