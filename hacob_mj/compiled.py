@@ -42,17 +42,18 @@ _EXT = None
 _WARNED = False
 
 
-def kernel(arg=None):
+def kernel(arg=None, *, inline: bool = False):
     """Mark a kernel. ``@kernel``: a helper that kernels call; ``@kernel("void(f8[:], ...)")``:
-    one that Python calls, with its numba signature (arrays of any layout: ``f8[:]``)."""
+    one that Python calls, with its numba signature (arrays of any layout: ``f8[:]``).
+    ``@kernel(inline=True)``: a helper inlined into its callers, for a small one called in
+    a hot loop (a call that passes arrays costs reference counting each time, more than
+    such a helper's work); a loop that the compiler vectorises is better left a call."""
     def mark(func, signature=None):
         if signature is not None:
             _EXPORTS.setdefault(func.__module__, []).append((func.__name__, signature))
         if _BUILDING:
             from numba import njit
-            # helpers are inlined into their callers: a call that passes arrays costs
-            # reference counting per call, more than a small helper's work
-            return njit(func) if signature is not None else njit(inline="always")(func)
+            return njit(inline="always")(func) if inline else njit(func)
         return func
     if callable(arg):
         return mark(arg)

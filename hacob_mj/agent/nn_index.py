@@ -271,7 +271,7 @@ LEAF = 16
 _PRUNE = 1e-9        # a node is skipped only when its box is this much farther than the k-th
 
 
-@kernel
+@kernel(inline=True)
 def _sqdist_one(p: np.ndarray, i: int, x: np.ndarray) -> float:
     """``sqdist``'s number for row i of p: numpy's sum of the d squared differences (one
     sum for d < 8, eight interleaved ones then the rest from d = 8 on)."""
@@ -350,7 +350,7 @@ def _tree_build(p, first, stop, perm, nodes, boxes) -> int:
     return n_nodes
 
 
-@kernel
+@kernel(inline=True)
 def _offer(dist, ids, count, k, d, i) -> int:
     """Insert (d, i) among the ``count`` best kept in (dist, ids), sorted by (distance, id),
     keeping at most k. Returns the new count. Callers first drop a d above ``_worst``
@@ -366,13 +366,13 @@ def _offer(dist, ids, count, k, d, i) -> int:
     return min(count + 1, k)
 
 
-@kernel
+@kernel(inline=True)
 def _worst(dist, count, k) -> float:
     """The distance above which ``_offer`` keeps nothing: the k-th kept, inf before k."""
     return dist[k - 1] if count == k else np.inf
 
 
-@kernel
+@kernel(inline=True)
 def _box_gap(boxes, node, x) -> float:
     """Squared distance from x to node's bounding box (0 inside)."""
     gap = 0.0
@@ -485,7 +485,7 @@ def _scan_margin(ref, x, sq_max) -> float:
     return ref + 2.0 * bound + _REL * max(ref + xx, 0.0)
 
 
-@kernel
+@kernel(inline=True)
 def _keep_least(d, i, best, count, ids):
     """Row i at exact distance d, offered to the rows kept at the least distance ``best``
     (``count`` of them in ids): returns the new (best, count)."""
