@@ -12,8 +12,10 @@ from hacob_mj import envs
 from hacob_mj.analysis.behaviour import OBJECT, behaviour
 from hacob_mj.envs import arm3d_spec as A
 from hacob_mj.envs import planar_spec as P
+from records import layout_values
 
 WORLDS = ("planar_tools", "arm3d_tools")
+BOX_OUTCOME = {"planar_tools": P.box_outcome, "arm3d_tools": A.box_outcome}
 
 
 def obs_shapes(world):
@@ -92,6 +94,26 @@ def test_outcome_so_far_is_the_outcome_of_stopping_now(world, t):
     stopped = episode_world.run_commands(held)["outcome"]
     np.testing.assert_allclose(now, stopped, atol=1e-4)
     assert np.abs(now - episode_world.run_commands(commands)["outcome"]).max() > 0.05   # it did move on
+
+
+@pytest.mark.parametrize("world", WORLDS)
+def test_outcome_so_far_is_the_world_records_at_this_step(world, motor_sets):
+    """At every step t, ``outcome`` is the layout read off the episode world's own records
+    of the same commands (``run_commands``), to the bit: each sample at its step if
+    reached, else at step t; ball, box and distance at step t. On an episode that grasps
+    a stick and moves the ball."""
+    episode_world, env = envs.load(world), envs.dm_env(world)
+    spec = episode_world.spec
+    layout = spec.layout
+    commands = episode_world.commands(motor_sets(world)["object"])
+    rec = episode_world.run_commands(commands)
+    env.reset()
+    for t in range(50):
+        obs = env.step(commands[t]).observation
+        want = layout.assemble(layout_values(layout, rec, BOX_OUTCOME[world], t))[0]
+        clipped = np.clip(want, spec.sensory_low, spec.sensory_high)
+        np.testing.assert_array_equal(obs["outcome"], clipped, err_msg=f"step {t}")
+        np.testing.assert_array_equal(obs["box_distance"], want[[layout.index("dist")]], err_msg=f"step {t}")
 
 
 def test_fifty_steps_then_a_new_episode(world_env):

@@ -88,16 +88,14 @@ class MujocoArm3DWorld(MujocoToolWorld):
     """The 3-D world. ``xml_path`` selects another MJCF with the same names; ``spec``, when
     given, is the world's spec instead of ``arm3d_spec(name, dmp)`` (a variant's)."""
 
+    rules_class = FreeStickRules
+    box_outcome = staticmethod(A.box_outcome)
+
     def __init__(self, name: str = "arm3d_tools", xml_path: str | Path | None = None,
                  rules: RuleConfig = ARM3D_RULES, dmp: str = DEFAULT_DMP, spec: WorldSpec | None = None):
         super().__init__(spec if spec is not None else A.arm3d_spec(name, dmp),
                          xml_path if xml_path is not None else model_path(MODEL_FILE),
-                         rules, ACTUATOR_COMMANDS, rules_class=FreeStickRules)
-
-    def _finish_batch(self, out: np.ndarray) -> None:
-        box, dist = A.box_outcome(out[:, A.OBJECT])
-        out[:, A.LAYOUT.index("box")] = box
-        out[:, A.LAYOUT.index("dist")] = dist
+                         rules, ACTUATOR_COMMANDS)
 
 
 def make_environment(xml_path: str | Path | None = None, flat_observation: bool = False,
@@ -106,9 +104,11 @@ def make_environment(xml_path: str | Path | None = None, flat_observation: bool 
     ``spec`` (a variant's; by default ``arm3d_tools``'): an action is the 5 commands of
     one control step (yaw and three pitch joint targets in units of pi, and the gripper:
     open when >= 0), and the last step's ``outcome`` is the world's 35-value outcome. The
-    hand's orientation is observed as ``hand_axis`` (``tool_task``)."""
+    hand's orientation is observed as ``hand_axis`` (``tool_task``); rules and box outcome
+    are the world's (``MujocoArm3DWorld``)."""
     from .tool_task import ToolTask, tool_environment      # dm_control: for the task only
-    task = ToolTask(spec if spec is not None else A.arm3d_spec(), ARM3D_RULES, FreeStickRules,
-                    ACTUATOR_COMMANDS, A.box_outcome,
+    world = MujocoArm3DWorld
+    task = ToolTask(spec if spec is not None else A.arm3d_spec(), ARM3D_RULES, world.rules_class,
+                    ACTUATOR_COMMANDS, world.box_outcome,
                     origin=(0.0, 0.0, A.SHOULDER_HEIGHT), reach=A.REACH + max(stick[0] for stick in A.STICKS))
     return tool_environment(task, xml_path if xml_path is not None else model_path(MODEL_FILE), flat_observation)

@@ -110,8 +110,7 @@ class OutcomeLayout:
         return out
 
     def _places(self) -> list[tuple[str, slice | int]]:
-        """(channel, its slice or index) in layout order, worked out once per layout
-        (``assemble`` runs once per episode)."""
+        """(channel, its slice or index) in layout order, worked out once per layout."""
         places = self.__dict__.get("_places_cache")
         if places is None:
             places = [(name, self.span(name)) for name in self.sampled] + \

@@ -5,16 +5,16 @@ An episode, from rest: the motor parameters are rolled out as DMPs (clipped to
 ``ToolRules.control_step`` (the one place its order is written, shared with the
 dm_control task): it writes the commands to the actuators, lets the rules release on a
 gripper change, runs the substeps of physics in one ``mj_step`` call, refreshes the
-positions and lets the rules grasp and catch. The outcome is written in the order of the spec's ``OutcomeLayout``: each channel
-is read from the simulation (``hand_x``: the gripper site, ``stickN_y``: stick N's magnet
-site, ``ball_z``: the ball body, ``gripper``: the rules' gripper state) at the sample
-steps and at the end; a subclass fills what is computed from them (``_finish_batch``: box
-and distance). The stretches of control steps in which no rule can act run natively, in
-one ``mujoco.rollout`` call each (``_episode``), with the bits of the step-by-step loop.
+positions and lets the rules grasp and catch. The outcome, in the order of the spec's
+``OutcomeLayout``, is written by the world's ``OutcomeReader`` (``outcome_reader``, the
+dm_control task's too): the read-out points and the gripper state at the sample steps,
+the ball at the end, then box and distance of a batch (the class's ``box_outcome``). The
+stretches of control steps in which no rule can act run natively, in one
+``mujoco.rollout`` call each (``_episode``), with the bits of the step-by-step loop.
 
 ``run_episode(m, on_step)`` runs the same loop with per-step records, for rendering and
-inspection; its ``outcome`` is filled by the same ``_sample``/``_final`` code as
-``execute``, so the two cannot disagree.
+inspection; its ``outcome`` is written by the same reader as ``execute``'s, so the two
+cannot disagree.
 
 A model may declare ``hacob_ramp_substeps`` = k (a custom numeric, 1 <= k <= substeps):
 then each hinge actuator's target moves linearly from the previous control step's
@@ -35,8 +35,8 @@ from ..dmp import (DEFAULT_DMP, N_STEPS, check_bounds, check_motor, checked_comm
                    dmp_set)
 from .base import SimulationError, World
 from .deadbeat import check_model
-from .layout import OutcomeLayout
 from .mujoco_rules import RuleConfig, ToolRules
+from .outcome_reader import BoxOutcome, OutcomeReader
 from .spec import WorldSpec
 
 SUBSTEPS_NUMERIC = "hacob_substeps"
@@ -140,16 +140,21 @@ class MujocoToolWorld(World):
 
     ``commands`` maps actuator names to the index of the DMP dimension they follow; the
     spec's layout says what the outcome holds (its last sample step must be the last
-    step). Subclasses implement ``_finish_batch``.
+    step). A subclass names its rules (``rules_class``) and, for a layout with box and
+    distance, the function of the ball's final positions that gives them
+    (``box_outcome``, a staticmethod: the spec's); its dm_control task takes both from
+    the class, so that a world has one of each.
     """
 
-    def __init__(self, spec: WorldSpec, xml_path: str | Path, rules: RuleConfig,
-                 commands: dict[str, int], rules_class: type[ToolRules] = ToolRules):
+    rules_class: type[ToolRules] = ToolRules
+    box_outcome: BoxOutcome | None = None
+
+    def __init__(self, spec: WorldSpec, xml_path: str | Path, rules: RuleConfig, commands: dict[str, int]):
         self.spec = spec
         self.xml_path = Path(xml_path)
         self.model = mujoco.MjModel.from_xml_path(str(self.xml_path))
         self.data = mujoco.MjData(self.model)
-        self.rules = rules_class(self.model, self.data, rules)
+        self.rules = self.rules_class(self.model, self.data, rules)
         self.substeps = substeps_of(self.model)
         self.reset()
         # the state at rest, where every episode starts (reset() has just put it there),
@@ -191,59 +196,7 @@ class MujocoToolWorld(World):
         self._sample_needs = [t in self.sample_steps for t in range(N_STEPS)]
         if self.sample_steps[-1] != N_STEPS - 1:
             raise ValueError(f"sample steps must end with the last step {N_STEPS - 1}; got {self.sample_steps}")
-        # per sample k: (flat view of an MjData array, its indices, where they go in the
-        # outcome) for the coordinates of points, and where the gripper state goes
-        flat = {"site_xpos": self.data.site_xpos.reshape(-1), "xpos": self.data.xpos.reshape(-1)}
-        if not all(np.shares_memory(v, getattr(self.data, f)) for f, v in flat.items()):
-            raise RuntimeError("MjData's position arrays are not contiguous: the outcome would be read from copies")
-        reads: dict[str, tuple[list[int], list[int]]] = {}
-        gripper = []
-        for name in layout.sampled:
-            where, first = self._source(name, required=True), layout.index(name, 0)
-            if where == "gripper":
-                gripper.append(first)
-            else:
-                reads.setdefault(where[0], ([], []))[0].append(where[1])
-                reads[where[0]][1].append(first)
-        self._sample_reads = [[(flat[f], np.array(src), np.array(dst) + k) for f, (src, dst) in reads.items()]
-                              for k in range(layout.n_samples)]
-        self._gripper_at = [[first + k for first in gripper] for k in range(layout.n_samples)]
-        # (flat view, index, outcome index) per final value read here
-        self._finals = [(flat[where[0]], where[1], layout.index(name)) for name in layout.final
-                        if (where := self._source(name)) is not None]
-
-    # ------------------------------------------------------------------ the outcome
-    def _source(self, name: str, required: bool = False):
-        """Where outcome channel ``name`` is read: (MjData array, flat index) for a point's
-        coordinate, "gripper" for the rules' gripper state, or None for a value
-        ``_finish_batch`` computes (an error for a sampled channel)."""
-        point, axis = OutcomeLayout.split(name)
-        rows = self.rules.points                   # which MJCF element each point is
-        if axis is not None and point in rows:
-            field, row = rows[point]
-            return field, 3 * int(row) + axis
-        if name == "gripper":
-            return "gripper"
-        if required:
-            raise KeyError(f"world {self.spec.name!r}: no way to read outcome channel {name!r} "
-                           f"(points: {', '.join(rows)}, each with _x/_y/_z; and gripper)")
-        return None
-
-    def _sample(self, k: int, out: np.ndarray) -> None:
-        """Write sample ``k`` of every sampled channel (positions are those after the step)."""
-        for values, src, dst in self._sample_reads[k]:
-            out[dst] = values[src]
-        for i in self._gripper_at[k]:
-            out[i] = self.rules.gripper_state
-
-    def _final(self, out: np.ndarray) -> None:
-        """Write the final values read from the simulation (the ball)."""
-        for values, src, i in self._finals:
-            out[i] = values[src]
-
-    def _finish_batch(self, out: np.ndarray) -> None:  # pragma: no cover - abstract
-        """Fill the final values computed from the others (box, distance), for (n, d)."""
-        raise NotImplementedError
+        self.outcome_reader = OutcomeReader(self.rules, layout, self.box_outcome, spec.name)
 
     # ------------------------------------------------------------------ episodes
     def commands(self, m: np.ndarray) -> np.ndarray:
@@ -261,7 +214,7 @@ class MujocoToolWorld(World):
 
     def _episode(self, ctrl_traj: np.ndarray, out: np.ndarray, episode: int, on_step=None) -> None:
         """Run one episode (ctrl_traj: (50, nu) actuator commands) and write its unclipped
-        outcome values (all but ``_finish_batch``'s) into ``out``.
+        outcome values (all but box and distance: ``OutcomeReader.finish``) into ``out``.
 
         A step *needs the rules* if it is sampled, closes the gripper (a grasp may happen)
         or has ``on_step``. The steps from one that needs them to the next run in one
@@ -273,6 +226,7 @@ class MujocoToolWorld(World):
         the rules (a magnet may catch the ball after any of them)."""
         model, data, rules = self.model, self.data, self.rules
         control_step, physics = rules.control_step, self._control_step
+        reader = self.outcome_reader
         samples = self.sample_steps
         # each step's gripper state by the rules' own test (open: command >= 0)
         is_open = ctrl_traj[:, rules.gripper_act] >= 0.0
@@ -314,11 +268,11 @@ class MujocoToolWorld(World):
             if on_step is not None:
                 on_step(u)
             if u == samples[k]:
-                self._sample(k, out)
+                reader.sample(k, out)
                 k += 1
             t = u + 1
         self._settle()
-        self._final(out)
+        reader.final(out)
         check_warnings(data, episode)
 
     def _advance(self, controls: np.ndarray, t: int, u: int, episode: int, fresh: bool = False) -> None:
@@ -407,7 +361,7 @@ class MujocoToolWorld(World):
                 self._episode(ctrl[e], out[e], e, on_step)
         finally:
             self._running.release()
-        self._finish_batch(out)
+        self.outcome_reader.finish(out)
         return out
 
     def _execute_batch(self, M: np.ndarray) -> np.ndarray:

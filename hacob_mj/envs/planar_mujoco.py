@@ -5,14 +5,16 @@ actuator map, rule configuration and registry entry are ``worlds.planar_tools``'
 The episode loop is ``MujocoToolWorld``'s (12 motor parameters, 4 DMPs: 3 joints +
 gripper; the fast path the learner calls once per iteration: raw ``mujoco`` bindings,
 index arrays computed once, no per-step allocation), and so is the reading of the 25
-outcome values in ``planar_spec.LAYOUT`` (docs/model.md#the-world). This class names the MJCF
-and its actuators, computes the box and distance, and gives the records in the plane.
+outcome values in ``planar_spec.LAYOUT`` (docs/model.md#the-world; ``OutcomeReader``). This
+class names the MJCF, its actuators, its rules (``PlanarRules``) and its box and distance
+(``planar_spec.box_outcome``), and gives the records in the plane.
 
-The task steps the same MJCF under the same rules one control step at a time (``tool_task``):
-an action is the 4 commands of one control step (3 joint targets in units of pi, and the
-gripper: open when >= 0), an episode lasts 50 steps, and feeding the clipped DMP commands
-of motor parameters m step by step gives ``envs.load("planar_tools").execute(m)`` as the
-last step's ``outcome`` (it does not rerun an unstable episode, below).
+The task steps the same MJCF under the same rules (this class's) one control step at a
+time (``tool_task``): an action is the 4 commands of one control step (3 joint targets in
+units of pi, and the gripper: open when >= 0), an episode lasts 50 steps, and feeding the
+clipped DMP commands of motor parameters m step by step gives
+``envs.load("planar_tools").execute(m)`` as the last step's ``outcome`` (it does not
+rerun an unstable episode, below).
 
 For rendering and inspection, ``world.model`` / ``world.data`` are the raw MuJoCo objects
 and ``world.run_episode(m, on_step)`` runs one episode calling ``on_step(t, model, data)``
@@ -48,8 +50,6 @@ from .mujoco_world import MujocoToolWorld
 from .rule_config import RuleConfig
 from .spec import WorldSpec
 from .worlds.planar_tools import ACTUATOR_COMMANDS, MODEL_FILE, PLANAR_RULES
-
-_BOX, _DIST, _BALL = P.LAYOUT.index("box"), P.LAYOUT.index("dist"), P.LAYOUT.span("ball_x", "ball_y")
 
 
 class PlanarRules(ToolRules):
@@ -92,11 +92,14 @@ class MujocoPlanarWorld(MujocoToolWorld):
     ``spec``, when given, is the world's spec instead of ``planar_spec(name, dmp)`` (a
     variant's, from its registry entry: it names the world and its DMP set)."""
 
+    rules_class = PlanarRules
+    box_outcome = staticmethod(P.box_outcome)
+
     def __init__(self, name: str = "planar_tools", xml_path: str | Path | None = None,
                  rules: RuleConfig = PLANAR_RULES, dmp: str = DEFAULT_DMP, spec: WorldSpec | None = None):
         super().__init__(spec if spec is not None else P.planar_spec(name, dmp),
                          xml_path if xml_path is not None else model_path(MODEL_FILE),
-                         rules, ACTUATOR_COMMANDS, rules_class=PlanarRules)
+                         rules, ACTUATOR_COMMANDS)
 
     def _episode(self, ctrl_traj, out, episode, on_step=None) -> None:
         """The base's episode; if it goes unstable after a grasp of the stick that holds
@@ -120,9 +123,6 @@ class MujocoPlanarWorld(MujocoToolWorld):
         finally:
             rules.carry_ball = False
 
-    def _finish_batch(self, out: np.ndarray) -> None:
-        out[:, _BOX], out[:, _DIST] = P.box_outcome(out[:, _BALL])
-
     def run_commands(self, cmd, on_step=None) -> dict[str, np.ndarray]:
         """The base records in the plane: ``hand`` (50, 2), ``hand_angle`` (50,) in units
         of pi (the last segment's absolute angle), ``magnets`` (50, 2, 2), ``ball`` (50, 2);
@@ -140,9 +140,11 @@ def make_environment(xml_path: str | Path | None = None, flat_observation: bool 
                       spec: WorldSpec | None = None):
     """The planar world as a ``dm_control.rl.control.Environment`` (50 control steps), on
     ``spec`` (a variant's; by default ``planar_tools``'). The hand's orientation is
-    observed as ``hand_angle`` (``tool_task``)."""
+    observed as ``hand_angle`` (``tool_task``); rules and box outcome are the world's
+    (``MujocoPlanarWorld``)."""
     from .tool_task import ToolTask, tool_environment      # dm_control: for the task only
-    task = ToolTask(spec if spec is not None else P.planar_spec("planar_tools"), PLANAR_RULES, ToolRules,
-                    ACTUATOR_COMMANDS, P.box_outcome,
+    world = MujocoPlanarWorld
+    task = ToolTask(spec if spec is not None else P.planar_spec("planar_tools"), PLANAR_RULES, world.rules_class,
+                    ACTUATOR_COMMANDS, world.box_outcome,
                     origin=(0.0, 0.0), reach=sum(P.SEGMENTS) + max(stick[0] for stick in P.STICKS))
     return tool_environment(task, xml_path if xml_path is not None else model_path(MODEL_FILE), flat_observation)

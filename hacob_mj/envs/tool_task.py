@@ -23,13 +23,14 @@ hand's orientation (planar: ``hand_angle``; 3-D: ``hand_axis``: ``hand_orientati
 ``gripper`` (the rules' state: +1 open, -1 closed, 0 before the first step), each stick's
 magnet, ``ball``, ``box`` and ``box_distance`` (as in the outcome), and ``outcome``: the
 world's outcome vector if the episode ended now (samples not yet reached hold the
-current values), clipped to the spec's bounds.
+current values), clipped to the spec's bounds. The episode runner's ``OutcomeReader``
+(``outcome_reader``) writes it, on this simulation: the samples as they are reached, the
+rest at each observation (``OutcomeReader.now``).
 """
 from __future__ import annotations
 
 import collections
 from pathlib import Path
-from typing import Callable
 
 import mujoco
 import numpy as np
@@ -40,10 +41,8 @@ from dm_env import specs
 from ..dmp import N_STEPS
 from .mujoco_rules import RuleConfig, ToolRules
 from .mujoco_world import actuator_map, joint_ramp, substeps_of
-from .layout import OutcomeLayout
+from .outcome_reader import BoxOutcome, OutcomeReader
 from .spec import WorldSpec
-
-BoxOutcome = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
 
 
 class RampedPhysics(dm_mujoco.Physics):
@@ -137,7 +136,11 @@ class ToolTask(control.Task):
         self._ramp = joint_ramp(model)
         if self._ramp is not None:
             self._ramp_prev = self._ramp.rest.copy()
-        self._samples = [dict.fromkeys(self.spec.layout.sampled, 0.0) for _ in self.sample_steps]
+        # the episode's outcome so far: its samples are written as they are reached
+        layout = self.spec.layout
+        self._reader = OutcomeReader(self._rules, layout, self._box_outcome, self.spec.name)
+        self._outcome = np.zeros(layout.dim)
+        self._box_at, self._dist_at = [layout.index("box")], [layout.index("dist")]
 
     # ------------------------------------------------------------------ dm_control API
     def action_spec(self, physics):
@@ -148,7 +151,7 @@ class ToolTask(control.Task):
     def initialize_episode(self, physics):
         """Rest state of everything (physics.reset_context has already reset MjData)."""
         self.rules(physics).reset()
-        self._t = 0
+        self._t = self._reached = 0
         if self._ramp is not None:
             if not isinstance(physics, RampedPhysics):
                 raise TypeError("this model ramps its joint targets across the substeps (hacob_ramp_substeps): "
@@ -177,19 +180,19 @@ class ToolTask(control.Task):
             self._ramp_prev = cur
 
     def after_step(self, physics):
-        # the step (rules included) ran in physics.step; here: the samples
-        channels = self._channels()
-        for k, t in enumerate(self.sample_steps):
-            if t == self._t:
-                self._samples[k] = channels
+        # the step (rules included) ran in physics.step; here: its sample, if it has one
+        k = self._reached
+        if k < len(self.sample_steps) and self.sample_steps[k] == self._t:
+            self._reader.sample(k, self._outcome)
+            self._reached += 1
         self._t += 1
 
     def get_observation(self, physics):
         rules = self.rules(physics)
         data = physics.data.ptr
         d = self.dims
-        ball = rules.ball()[:d].copy()
-        box, dist = self._box_outcome(ball[None])
+        outcome = self._outcome
+        self._reader.now(outcome, self._reached)
         obs = collections.OrderedDict()
         obs["joint_angles"] = data.qpos[self._qpos] / np.pi
         obs["joint_velocities"] = data.qvel[self._qvel] / np.pi
@@ -198,10 +201,10 @@ class ToolTask(control.Task):
         obs["gripper"] = np.array([rules.gripper_state])
         for i in range(len(rules.magnet_site)):
             obs[f"stick{i + 1}_magnet"] = rules.magnet(i)[:d].copy()
-        obs["ball"] = ball
-        obs["box"] = box
-        obs["box_distance"] = dist
-        obs["outcome"] = self._outcome(self._channels(), ball, box, dist)
+        obs["ball"] = rules.ball()[:d].copy()
+        obs["box"] = outcome[self._box_at]                 # (1,): copies
+        obs["box_distance"] = outcome[self._dist_at]
+        obs["outcome"] = np.clip(outcome, self.spec.sensory_low, self.spec.sensory_high)
         return obs
 
     def observation_spec(self, physics):
@@ -252,27 +255,6 @@ class ToolTask(control.Task):
             return {"hand_axis": axis.copy()}
         angle = np.arctan2(axis[1], axis[0]) / np.pi
         return {"hand_angle": np.array([(angle + 1.0) % 2.0 - 1.0])}
-
-    def _channels(self) -> dict[str, float]:
-        """This step's values of the layout's sampled channels, by name (``hand_x``,
-        ``gripper``, ``stick1_y``, ...: the rules' read-out points and gripper state)."""
-        rules = self._rules
-        out = {}
-        for name in self.spec.layout.sampled:
-            point, axis = OutcomeLayout.split(name)
-            out[name] = float(rules.gripper_state) if axis is None else float(rules.point(point)[axis])
-        return out
-
-    def _outcome(self, now: dict[str, float], ball, box, dist) -> np.ndarray:
-        """The outcome if the episode stopped now: samples not reached yet take ``now``."""
-        layout = self.spec.layout
-        samples = [now if t >= self._t else s for t, s in zip(self.sample_steps, self._samples)]
-        values = {name: np.array([[s[name] for s in samples]]) for name in layout.sampled}
-        finals = {"box": box, "dist": dist}
-        for name in layout.final:
-            point, axis = OutcomeLayout.split(name)
-            values[name] = finals[name] if axis is None else ball[None, axis]
-        return np.clip(layout.assemble(values)[0], self.spec.sensory_low, self.spec.sensory_high)
 
 
 def tool_environment(task: ToolTask, xml_path: str | Path, flat_observation: bool = False) -> control.Environment:
