@@ -44,7 +44,7 @@ class World:
                                  f"got shape {np.shape(m)} (use execute_batch for several)")
             check_motor(x, self.motor_dim)                 # says what else is wrong
         raw = self._execute_one(np.clip(x, self.spec.motor_low, self.spec.motor_high))
-        return np.clip(raw, self.spec.sensory_low, self.spec.sensory_high)
+        return self.spec.clip(raw)
 
     def _execute_one(self, m: np.ndarray) -> np.ndarray:
         """``_execute_batch`` of one validated, clipped vector (a world may do it cheaper:
@@ -57,7 +57,7 @@ class World:
             raise ValueError(f"execute_batch takes shape (n, {self.motor_dim}); got {np.shape(M)}")
         params = np.clip(check_motor(M, self.motor_dim), self.spec.motor_low, self.spec.motor_high)
         raw = self._execute_batch(params)
-        return np.clip(raw, self.spec.sensory_low, self.spec.sensory_high)
+        return self.spec.clip(raw)
 
     def _execute_batch(self, M: np.ndarray) -> np.ndarray:  # pragma: no cover - abstract
         raise NotImplementedError

@@ -395,7 +395,7 @@ class MujocoToolWorld(World):
         path (its native stretches), where ``run_commands`` steps one control step at a
         time: scripted movements through the learner's path."""
         out = self._outcomes(self._checked(cmd)[None, :, self.command_of_actuator])
-        return np.clip(out[0], self.spec.sensory_low, self.spec.sensory_high)
+        return self.spec.clip(out[0])
 
     def run_commands(self, cmd, on_step=None) -> dict[str, np.ndarray]:
         """``run_episode`` on given commands (50, n_dmps) in [-1, 1] instead of a DMP
@@ -424,5 +424,5 @@ class MujocoToolWorld(World):
                 on_step(t, model, data)
 
         out = self._outcomes(cmd[None, :, self.command_of_actuator], on_step=record)
-        rec["outcome"] = np.clip(out[0], self.spec.sensory_low, self.spec.sensory_high)
+        rec["outcome"] = self.spec.clip(out[0])
         return rec

@@ -97,6 +97,11 @@ class WorldSpec:
     def sensory_dim(self) -> int:
         return int(self.sensory_low.shape[0])
 
+    def clip(self, s: np.ndarray) -> np.ndarray:
+        """Outcomes (..., sensory_dim) clipped to the sensory bounds, as every world returns
+        them (``World.execute``) and the dm_control tasks observe them."""
+        return np.clip(s, self.sensory_low, self.sensory_high)
+
     def module(self, number: int) -> Module:
         for mod in self.hierarchy:
             if mod.number == number:

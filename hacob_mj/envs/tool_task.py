@@ -204,7 +204,7 @@ class ToolTask(control.Task):
         obs["ball"] = rules.ball()[:d].copy()
         obs["box"] = outcome[self._box_at]                 # (1,): copies
         obs["box_distance"] = outcome[self._dist_at]
-        obs["outcome"] = np.clip(outcome, self.spec.sensory_low, self.spec.sensory_high)
+        obs["outcome"] = self.spec.clip(outcome)
         return obs
 
     def observation_spec(self, physics):
