@@ -1,5 +1,5 @@
 """A MuJoCo world's outcome read from its live simulation, in the order of its spec's
-``OutcomeLayout`` (docs/model.md#the-world).
+``OutcomeLayout`` (docs/model.md#outcome, docs/model.md#the-mujoco-world).
 
 The one assembler of the episode runner (``MujocoToolWorld``: a whole episode, its
 outcomes in batches) and of the dm_control task (``ToolTask``: the outcome so far, at
