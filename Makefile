@@ -1,5 +1,6 @@
 # make run   : create .venv if needed, install, run the `quick` suite to its report
 # make test  : install Mesa EGL (Debian) and .venv if missing, with the test extra, run the tests
+#              in parallel, one process per core (at most 4: pytest-xdist)
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
@@ -20,7 +21,7 @@ run: $(STAMP)
 
 test: $(STAMP)
 	bash scripts/ci_system_deps.sh
-	MUJOCO_GL=$${MUJOCO_GL:-egl} $(BIN)/python -m pytest -q
+	MUJOCO_GL=$${MUJOCO_GL:-egl} $(BIN)/python -m pytest -q -n auto --maxprocesses=4
 
 bench: $(STAMP)
 	$(BIN)/hacob-mj bench

@@ -35,9 +35,15 @@ def motor_sets():
             rng = np.random.default_rng(11)
             M = rng.uniform(-1, 1, (4000 if planar else 6000, dim))
             stick = M[behaviour(search.execute_batch(M), rule) == STICK]
-            k = 40
-            near = np.clip(np.repeat(stick, k, axis=0) + rng.normal(0, 0.1, (len(stick) * k, dim)), -1, 1)
-            moved = near[behaviour(search.execute_batch(near), rule) == OBJECT]
+            k, moved = 40, M[:0]
+            # noisy copies of the grasping episodes, 8 of them at a time, until one moves
+            # the ball (the 3-D world's episodes are costly: most searches stop at 8)
+            for first in range(0, len(stick), 8):
+                part = stick[first:first + 8]
+                near = np.clip(np.repeat(part, k, axis=0) + rng.normal(0, 0.1, (len(part) * k, dim)), -1, 1)
+                moved = near[behaviour(search.execute_batch(near), rule) == OBJECT]
+                if len(moved):
+                    break
             assert len(stick) and len(moved), f"the search found no stick or ball episode in {world}"
             found[world] = {"random": M[0], "stick": stick[0], "object": moved[0]}
         return found[world]
