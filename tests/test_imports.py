@@ -174,7 +174,8 @@ def test_the_graph_counts_the_packages_an_import_runs(tmp_path, monkeypatch):
 
 
 def test_every_test_dependency_is_used_by_a_test():
-    """The test extra installs only what some test imports (``importorskip`` included)."""
+    """The test extra installs only what some test imports (``importorskip`` included), or
+    the pytest plugin ``make test`` runs the tests with (pytest-xdist's ``-n``)."""
     import re
     import tomllib
     root = PKG.parent
@@ -190,4 +191,8 @@ def test_every_test_dependency_is_used_by_a_test():
             elif (isinstance(node, ast.Call) and getattr(node.func, "attr", None) == "importorskip"
                   and node.args and isinstance(node.args[0], ast.Constant)):
                 imported.add(node.args[0].value.split(".")[0])
+    makefile = (root / "Makefile").read_text()
+    recipe = makefile[makefile.index("\ntest:"):].split("\n\n")[0]
+    if re.search(r"pytest .*-n ", recipe):
+        imported.add("pytest_xdist")
     assert names - imported == set()
