@@ -27,8 +27,20 @@
   2 890 000, kv = A / h = 1700 for the arm's armature A = 1; 28 900 and 17 for the fingers'
   0.01; welds solref = -1 / h^2, -1 / h), so the arm ends every control step where
   planar_tools' does (hand samples within 1e-5 of it, tests/test_contact_world.py).
-  The cost: 68 physics steps per control step where planar_tools takes 3 (docs/contact.md
-  has the episodes per second).
+  Coarse until the first grasp (custom numeric hacob_coarse_substeps = 3): before an
+  episode's first grasp nothing but the arm moves (the sticks and the ball asleep at rest,
+  no weld on, the arm's geoms touch nothing), so no contact can happen and the fine
+  timestep buys nothing. Those control steps run at planar_tools' settings: h = 0.04 / 3 s
+  and the deadbeat gains of that timestep, derived from the ones below by kp, gain, weld
+  stiffness ~ 1 / h^2 and kv, weld damping ~ 1 / h (kp = 5625, kv = 75, gainprm =
+  pi x 5625 for the arm; 56.25, 0.75, gainprm and offset 1.125 for the fingers; welds
+  -5625 -75: models/planar_tools.xml's numbers), checked deadbeat at load. The grasp
+  switches to the settings below, and every later step and the settling run at them
+  (planar_contact.py; docs/contact.md#coarse-until-the-first-grasp). The contacts' solref
+  and the damping below are the fine timestep's only: before a grasp no contact happens
+  and every damped dof is at rest.
+  The cost: 68 physics steps per control step from the grasp on, where planar_tools takes
+  3 (docs/contact.md has the episodes per second).
 
   Contacts (contype / conaffinity): the stick geoms (capsule, handle and magnet spheres)
   have contype 2, the ball conaffinity 2, everything else 0 and 0: a stick touches the
@@ -86,6 +98,8 @@
 
   <custom>
     <numeric name="hacob_substeps" data="68"/>
+    <!-- until the first grasp: planar_tools' 3 substeps (the header says why) -->
+    <numeric name="hacob_coarse_substeps" data="3"/>
   </custom>
 
   <visual>

@@ -36,6 +36,12 @@ def world():
 
 
 @pytest.fixture(scope="module")
+def fine():
+    """The contact world with every step at the fine settings (the reference)."""
+    return MujocoContactWorld(coarse_until_grasp=False)
+
+
+@pytest.fixture(scope="module")
 def magnet():
     return envs.load("planar_tools")
 
@@ -126,19 +132,121 @@ def test_deadbeat_checks_hold_for_the_arm_and_the_grasp_welds(world):
     assert len(world.rules.welds) == 2
 
 
-def test_joint_targets_ramp_across_the_substeps_and_end_on_the_command(world):
+@pytest.mark.parametrize("coarse", [True, False])
+def test_joint_targets_ramp_across_the_substeps_and_end_on_the_command(world, fine, coarse):
+    """The coarse rows (3 substeps) where an episode starts, the fine ones (68) of the
+    all-fine world: both ramp and end each step on its command."""
     cmd = world.commands(np.random.default_rng(3).uniform(-1, 1, 12))
     ctrl = cmd[:, world.command_of_actuator]
-    world._fill_controls(ctrl)
-    rows = world._commands_by_step.copy()
+    w_ = world if coarse else fine
+    w_._fill_controls(ctrl)
+    rows = (w_._coarse_rows if coarse else w_._commands_by_step).copy()
+    assert rows.shape[1] == (3 if coarse else 68)
     assert rows[:, -1].tobytes() == ctrl.tobytes()               # each step ends on its command
-    joints, n = world._ramped, world.substeps
+    joints, n = w_._ramped, rows.shape[1]
     start = np.concatenate([np.zeros((1, len(joints))), ctrl[:-1, joints]])      # from the rest angles
     w = (np.arange(n) + 1.0) / n
     np.testing.assert_allclose(rows[:, :, joints], start[:, None] + w[None, :, None] * (ctrl[:, None, joints]
                                                                                         - start[:, None]), atol=1e-15)
-    gripper = np.flatnonzero(world.command_of_actuator == 3)
+    gripper = np.flatnonzero(w_.command_of_actuator == 3)
     assert (rows[:, :, gripper] == ctrl[:, None, gripper]).all()   # the gripper's command is a step
+
+
+# ---------------------------------------------------------------- coarse until the first grasp
+def test_the_coarse_settings_are_planar_tools_and_deadbeat(world, magnet):
+    """The coarse settings are planar_tools' (timestep, servo gains, welds), deadbeat at
+    their timestep; between episodes the model holds the MJCF's fine settings."""
+    from hacob_mj.envs.deadbeat import check_servos, check_welds
+    c, f = world.coarse, world.fine
+    assert (c.substeps, f.substeps) == (magnet.substeps, 68) == (3, 68)
+    assert c.timestep == pytest.approx(magnet.model.opt.timestep, rel=1e-15)
+    np.testing.assert_allclose(c.gain, magnet.model.actuator_gainprm[:, 0], rtol=1e-14)
+    np.testing.assert_allclose(c.bias, magnet.model.actuator_biasprm[:, :3], rtol=1e-14)
+    np.testing.assert_allclose(c.weld_solref, magnet.model.eq_solref[magnet.rules.grasp_weld], rtol=1e-14)
+    world.execute(np.random.default_rng(1).uniform(-1, 1, 12))
+    assert world.physics is f and world.model.opt.timestep == f.timestep == 0.04 / 68
+    model = world.model
+    try:
+        c.apply(model, world.rules.welds)
+        check_servos(model, "coarse")
+        check_welds(model, world.rules.welds, "coarse")
+        model.opt.timestep = f.timestep              # the coarse gains at the fine timestep: refused
+        with pytest.raises(ValueError, match="actuator 'joint1'.*needs kp = armature / timestep"):
+            check_servos(model, "mixed")
+    finally:
+        f.apply(model, world.rules.welds)
+    assert model.opt.timestep == f.timestep and model.actuator_biasprm[0, 1] == -2890000
+
+
+def test_an_episode_without_a_grasp_runs_coarse_sticks_and_ball_exactly_at_rest(world, fine):
+    """20 random episodes that grasp nothing: every step at 3 substeps, no settling, the
+    sticks and the ball exactly where they started, the hand as the all-fine world's
+    (measured: 1.6e-6)."""
+    M = np.random.default_rng(8).uniform(-1, 1, (60, 12))
+    quiet = []
+    for m in M:
+        s = world.execute(m)
+        if world.grasp_step < 0:
+            quiet.append(m)
+            assert (world.step_substeps == 3).all() and world.settle_steps == 0
+            assert world.data.qpos[world._watch].tobytes() == world.model.qpos0[world._watch].tobytes()
+            assert not world.data.qvel[world._watch].any()
+            assert s[MAGNETS].tobytes() == world.execute(np.zeros(12))[MAGNETS].tobytes()
+    assert len(quiet) >= 40
+    S, R = world.execute_batch(np.array(quiet)), fine.execute_batch(np.array(quiet))
+    assert (S[:, BALL] == REST_BALL).all() and (S[:, MAGNETS] == R[:, MAGNETS]).all()
+    assert 0 < np.abs(S[:, HAND] - R[:, HAND]).max() < 1e-5
+
+
+def test_a_grasp_switches_to_the_fine_settings_after_the_grasping_step(world, fine, searched):
+    """Grasping episodes: coarse up to the step at whose end the stick is grasped, fine
+    from the next one (the timestep the model has at each step's end, and the substeps each
+    step ran); the outcome is the all-fine world's within 1e-5 (hand) and 1e-4 (sticks)."""
+    M = searched[0][:12]
+    for m in M:
+        h = []
+        rec = world.run_episode(m, on_step=lambda t, model, data: h.append(model.opt.timestep))
+        g = int(np.flatnonzero(rec["held"].any(axis=1))[0])
+        assert world.grasp_step == g
+        assert (np.array(h[:g]) == world.coarse.timestep).all() and (np.array(h[g:]) == world.fine.timestep).all()
+        assert (world.step_substeps[:g + 1] == 3).all() and (world.step_substeps[g + 1:] == 68).all()
+        world.execute(m)
+        assert world.grasp_step == g and (world.step_substeps[g + 1:] == 68).all()
+    S, R = world.execute_batch(M), fine.execute_batch(M)
+    assert np.abs(S[:, HAND] - R[:, HAND]).max() < 1e-5
+    assert np.abs(S[:, MAGNETS] - R[:, MAGNETS]).max() < 1e-4
+
+
+def test_the_ball_moving_episodes_move_the_ball_as_all_fine(world, fine, pushing):
+    """The pushes of the all-fine world, the same category, the ball within 1e-3."""
+    from hacob_mj.analysis.behaviour import behaviour
+    M, S = pushing
+    R = fine.execute_batch(M)
+    rule = world.spec.behaviour
+    assert (behaviour(S, rule) == behaviour(R, rule)).all()
+    assert np.abs(S[:, BALL] - R[:, BALL]).max() < 1e-3
+
+
+def test_an_episode_without_a_grasp_costs_about_the_magnet_worlds(world, fine, magnet):
+    """CPU time per episode (process_time), no-grasp episodes: near planar_tools' (3
+    substeps per control step both), far below the all-fine world's (68)."""
+    import time
+    quiet = []
+    for m in np.random.default_rng(9).uniform(-1, 1, (60, 12)):
+        world.execute(m)
+        if world.grasp_step < 0:
+            quiet.append(m)
+
+    def cost(w, n=2):
+        best = math.inf
+        for _ in range(n):
+            t = time.process_time()
+            for m in quiet:
+                w.execute(m)
+            best = min(best, (time.process_time() - t) / len(quiet))
+        return best
+    c, m, f = cost(world), cost(magnet), cost(fine, 1)
+    assert c < 2.5 * m and f > 5 * c, (c, m, f)
 
 
 def test_arm_grasp_and_samples_are_planar_tools(world, magnet, searched):
@@ -187,7 +295,7 @@ def test_the_simulated_held_sticks_are_no_faster_than_measured(searched):
         before = [(data.site_xpos[h].copy(), data.site_xpos[m].copy())
                   for h, m, held in zip(rules.handle_site, rules.magnet_site, rules.held) if held]
         model, ctrl = world.model, data.ctrl
-        for row in world._commands_by_step[t]:
+        for row in world._rows[t]:
             ctrl[:] = row
             mujoco.mj_step(model, data)
             mujoco.mj_kinematics(model, data)
@@ -224,7 +332,7 @@ def sweeps(world, speed, phases=16):
     deepest = [0.0]
 
     def substeps(t):                 # world._control_step, noting every contact's depth
-        for row in world._commands_by_step[t]:
+        for row in world._rows[t]:
             data.ctrl[:] = row
             mujoco.mj_step(model, data)
             if data.ncon:
@@ -320,6 +428,9 @@ def _edit(pattern, replacement, count=1):
     (_edit(r'damping="0.002"', 'damping="0.0001"', count=2),
      r"tau = 1 s\) takes 12.23 s to bring 204 m/s under 0.001 m/s, beyond the settling limit of 25"),
     (_edit(r'<flag ', '<flag contact="disable" '), r"contacts are disabled"),
+    # coarse "until the grasp" finer than the fine settings
+    (_edit(r'name="hacob_coarse_substeps" data="3"', 'name="hacob_coarse_substeps" data="69"'),
+     r"hacob_coarse_substeps must lie in \[1, hacob_substeps = 68\], got 69"),
     # contacts stiffer than the timestep can integrate
     (_edit(r'solref="0.0011764705882352942 1"', 'solref="0.001 1"', count=2),
      r"contact time constant 0.001 s is below 2 x timestep = 0.00117647 s"),

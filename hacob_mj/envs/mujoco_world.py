@@ -281,8 +281,11 @@ class MujocoToolWorld(World):
         welds are on is an input to a rollout, not part of the state it starts from). A
         rollout clears MuJoCo's warning counts first, so they are checked before it; its
         own are checked before the next one or at the end of the episode. ``fresh``: the
-        episode's first rollout, from the state at rest whatever the data holds."""
-        nsub = self.substeps
+        episode's first rollout, from the state at rest whatever the data holds.
+        ``controls`` holds the episode's rows, the same number per control step (the
+        substeps of the physics the step runs at: the contact world's coarse rows before a
+        grasp, docs/contact.md)."""
+        nsub = len(controls) // N_STEPS
         if u == t:
             self.data.ctrl[:] = controls[t * nsub, :self.model.nu]
             self._control_step(t)

@@ -15,6 +15,14 @@ magnet rule. Two things change in the episode loop, through ``MujocoToolWorld``'
   until every stick and the ball are at rest (each dof's speed under ``REST_SPEED``) or
   ``SETTLE_LIMIT`` control steps have passed; then the ball's final position is read.
 
+Until the first grasp of an episode nothing but the arm moves (sticks and ball asleep at
+rest, no weld on, the arm's geoms touch nothing): no contact can happen, so those control
+steps run at the coarse settings, those of ``planar_tools`` (``hacob_coarse_substeps`` = 3
+substeps, the deadbeat gains of that timestep: ``PhysicsSettings.retimed``). The grasp
+switches the physics to the MJCF's fine settings (68 substeps) before it places the
+stick, and every later step and the settling run at them (docs/contact.md#coarse-until-the-first-grasp).
+Between episodes the model holds the MJCF's (fine) settings.
+
 The load checks (``check_contact_model``, beside ``deadbeat.check_model``) refuse a model
 that would tunnel, that lets anything but a stick touch the ball, that puts the ball
 within the arm's reach, or whose damping cannot bring the ball to rest within the limit.
@@ -22,6 +30,7 @@ within the arm's reach, or whose damping cannot bring the ball to rest within th
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
 import mujoco
@@ -29,7 +38,8 @@ import numpy as np
 
 from ..dmp import DEFAULT_DMP, N_STEPS
 from ..paths import model_path
-from .planar_mujoco import MujocoPlanarWorld
+from . import deadbeat
+from .planar_mujoco import MujocoPlanarWorld, PlanarRules
 from .rule_config import RuleConfig
 from .spec import WorldSpec
 from .worlds.planar_tools_contact import CONTACT_RULES, MODEL_FILE
@@ -48,6 +58,7 @@ SETTLE_LIMIT = 25                     # control steps (1 s) of stepping on at mo
 # the fastest the ball can leave a stick, as a multiple of the stick's speed: 2 (an
 # elastic kick off an immovable stick) bounds it; the settling check uses it
 BALL_SPEED_FACTOR = 2.0
+COARSE_NUMERIC = "hacob_coarse_substeps"   # substeps per control step until the first grasp
 
 
 def held_stick_speeds(M: np.ndarray, dmp: str = DEFAULT_DMP, first_step: int = 2, samples: int = 17) -> np.ndarray:
@@ -187,63 +198,210 @@ def check_contact_model(model: mujoco.MjModel, data: mujoco.MjData, rules, where
             "ball_gap": ball_gap, "tau_max": tau_max, "settle_bound_s": settle}
 
 
+def coarse_substeps_of(model: mujoco.MjModel, substeps: int) -> int:
+    """The substeps per control step before the first grasp (custom numeric
+    ``hacob_coarse_substeps``, 1 to the fine ``substeps``)."""
+    i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, COARSE_NUMERIC)
+    if i < 0:
+        raise KeyError(f"the model has no custom numeric {COARSE_NUMERIC!r} (substeps per control step "
+                       "before the first grasp)")
+    n = int(model.numeric_data[model.numeric_adr[i]])
+    if not 1 <= n <= substeps:
+        raise ValueError(f"{COARSE_NUMERIC} must lie in [1, hacob_substeps = {substeps}], got {n}")
+    return n
+
+
+@dataclass(frozen=True, eq=False)
+class PhysicsSettings:
+    """What follows the timestep in the contact world: the timestep, the servos' gain and
+    bias (``actuator_gainprm[:, 0]``, ``actuator_biasprm[:, :3]``) and the grasp welds'
+    solref. The contacts' solref and the damping are the fine settings' only: before the
+    first grasp no contact happens and every damped dof is at rest."""
+    substeps: int
+    timestep: float
+    gain: np.ndarray
+    bias: np.ndarray
+    weld_solref: np.ndarray
+
+    @classmethod
+    def of(cls, model: mujoco.MjModel, welds: np.ndarray, substeps: int) -> "PhysicsSettings":
+        """The model's current settings, ``substeps`` per control step."""
+        return cls(substeps, float(model.opt.timestep), model.actuator_gainprm[:, 0].copy(),
+                   model.actuator_biasprm[:, :3].copy(), model.eq_solref[welds].copy())
+
+    def retimed(self, substeps: int) -> "PhysicsSettings":
+        """The same servos and welds at ``substeps`` per control step, still deadbeat: kp
+        (and the gain and offset that scale with it) and a weld's stiffness go as 1 / h^2,
+        kv and a weld's damping as 1 / h (deadbeat.py)."""
+        h = CONTROL_STEP / substeps
+        r = self.timestep / h
+        bias = self.bias * np.array([r * r, r * r, r])
+        return PhysicsSettings(substeps, h, self.gain * (r * r), bias, self.weld_solref * np.array([r * r, r]))
+
+    def apply(self, model: mujoco.MjModel, welds: np.ndarray) -> None:
+        """Write these settings into the model, in place (assigned, never scaled: the same
+        bytes every time)."""
+        model.opt.timestep = self.timestep
+        model.actuator_gainprm[:, 0] = self.gain
+        model.actuator_biasprm[:, :3] = self.bias
+        model.eq_solref[welds] = self.weld_solref
+
+
+def _nothing() -> None:
+    pass
+
+
+class ContactRules(PlanarRules):
+    """``PlanarRules`` that call ``before_grasp()`` as a grasp begins (before the stick is
+    placed and welded): there the contact world's physics goes fine."""
+
+    def __init__(self, model, data, config):
+        self.before_grasp = _nothing
+        super().__init__(model, data, config)
+
+    def place_stick(self, i: int) -> None:
+        self.before_grasp()
+        super().place_stick(i)
+
+
 class MujocoContactWorld(MujocoPlanarWorld):
     """The planar world whose sticks push the ball. ``xml_path`` selects another MJCF
-    (same names), ``spec`` another spec (``MujocoPlanarWorld``'s). ``settle_steps``: the
-    control steps the last episode stepped on; ``unsettled``: the episodes that reached
-    ``SETTLE_LIMIT`` still moving."""
+    (same names), ``spec`` another spec (``MujocoPlanarWorld``'s); ``coarse_until_grasp``
+    False runs every step at the fine settings (for validation: docs/contact.md).
+
+    Per episode, for inspection: ``grasp_step``, the control step at whose end the first
+    grasp happened (-1: none), up to which the steps ran coarse; ``step_substeps`` (50,),
+    the physics steps each control step ran; ``settle_steps``, the control steps the
+    episode stepped on (fine); ``unsettled``: the episodes that reached ``SETTLE_LIMIT``
+    still moving."""
+
+    rules_class = ContactRules
 
     def __init__(self, name: str = "planar_tools_contact", xml_path: str | Path | None = None,
-                 rules: RuleConfig = CONTACT_RULES, dmp: str = DEFAULT_DMP, spec: WorldSpec | None = None):
+                 rules: RuleConfig = CONTACT_RULES, dmp: str = DEFAULT_DMP, spec: WorldSpec | None = None,
+                 coarse_until_grasp: bool = True):
         super().__init__(name, xml_path if xml_path is not None else model_path(MODEL_FILE), rules, dmp, spec)
-        if abs(self.substeps * self.model.opt.timestep - CONTROL_STEP) > 1e-12:
-            raise ValueError(f"{self.xml_path}: {self.substeps} substeps of {self.model.opt.timestep:.6g} s "
+        model = self.model
+        if abs(self.substeps * model.opt.timestep - CONTROL_STEP) > 1e-12:
+            raise ValueError(f"{self.xml_path}: {self.substeps} substeps of {model.opt.timestep:.6g} s "
                              f"must make one control step of {CONTROL_STEP} s (the DMP dt)")
-        self.contact_checks = check_contact_model(self.model, self.data, self.rules, str(self.xml_path))
+        self.contact_checks = check_contact_model(model, self.data, self.rules, str(self.xml_path))
+        # the fine settings (the MJCF's) and the coarse ones, checked deadbeat at their timestep
+        welds = self.rules.welds
+        self.fine = PhysicsSettings.of(model, welds, self.substeps)
+        self.coarse = self.fine.retimed(coarse_substeps_of(model, self.substeps))
+        self.coarse.apply(model, welds)
+        try:
+            where = f"{self.xml_path} at {COARSE_NUMERIC} = {self.coarse.substeps}"
+            deadbeat.check_servos(model, where)
+            deadbeat.check_welds(model, welds, where)
+        finally:
+            self.fine.apply(model, welds)
+        self.coarse_until_grasp = bool(coarse_until_grasp)
+        self.physics = self.fine                  # the settings the model holds now
         # the ramped actuators, the arm's hinges (the fingers' command stays a step: its
         # sign is the gripper state), and the command that holds each at its rest angle
         # (a hinge servo's target is pi * command: deadbeat.check_servos)
-        joints = self.model.actuator_trnid[:, 0]
-        self._ramped = np.flatnonzero(self.model.jnt_type[joints] == mujoco.mjtJoint.mjJNT_HINGE)
+        joints = model.actuator_trnid[:, 0]
+        self._ramped = np.flatnonzero(model.jnt_type[joints] == mujoco.mjtJoint.mjJNT_HINGE)
         joints = joints[self._ramped]
-        self._ramp_start = self.model.qpos0[self.model.jnt_qposadr[joints]] / math.pi
-        n = self.substeps
-        self._w = np.arange(1, n + 1, dtype=float) / n          # the last weight is exactly 1
-        self._w[-1] = 1.0
+        self._ramp_start = model.qpos0[model.jnt_qposadr[joints]] / math.pi
         self._prev = np.empty((N_STEPS, len(self._ramped)))
+        # the coarse rows: the rollout's inputs (commands, then the welds' on/off) per
+        # physics step; the fine ones are the base's (_inputs, _commands_by_step)
+        nc = self.coarse.substeps
+        self._coarse_inputs = np.empty((1, N_STEPS * nc, self._inputs.shape[2]))
+        self._coarse_rows = self._coarse_inputs[0, :, :model.nu]
+        self._coarse_rows.shape = (N_STEPS, nc, model.nu)                    # (never a copy)
+        self._rows = self._commands_by_step        # the rows of the settings in use
+        self._ctrl_traj = None
+        self._last_step = -1
+        self.rules.before_grasp = self._to_fine
         self._watch = np.concatenate([self.rules.ball_dofs, *self.rules.stick_dofs]).astype(int)
+        self.grasp_step = -1
+        self.step_substeps = np.zeros(N_STEPS, dtype=int)
         self.settle_steps = 0
         self.unsettled = 0
 
-    def _fill_controls(self, ctrl_traj: np.ndarray) -> None:
-        """Each substep j of control step t: joint command (1 - w) c[t-1] + w c[t] with
-        w = (j + 1) / substeps (c[-1]: the rest angles), the gripper's c[t]."""
-        rows = self._commands_by_step
-        rows[:] = ctrl_traj[:, None, :]
+    def _use(self, settings: PhysicsSettings) -> None:
+        settings.apply(self.model, self.rules.welds)
+        self.physics = settings
+        self._rows = self._coarse_rows if settings is self.coarse else self._commands_by_step
+
+    def _ramp_rows(self, rows: np.ndarray, ctrl_traj: np.ndarray, first: int) -> None:
+        """rows[t] for control steps t >= first: at substep j of n, joint command
+        (1 - w) c[t-1] + w c[t] with w = (j + 1) / n (exactly 1 at the last; c[-1]: the
+        rest angles), the gripper's c[t]."""
+        n = rows.shape[1]
+        w = np.arange(1, n + 1, dtype=float) / n
+        w[-1] = 1.0
+        rows[first:] = ctrl_traj[first:, None, :]
         cur = ctrl_traj[:, self._ramped]
         prev = self._prev
         prev[0] = self._ramp_start
         prev[1:] = cur[:-1]
-        w = self._w[None, :, None]
-        rows[:, :, self._ramped] = (1.0 - w) * prev[:, None, :] + w * cur[:, None, :]
+        w = w[None, :, None]
+        rows[first:, :, self._ramped] = (1.0 - w) * prev[first:, None, :] + w * cur[first:, None, :]
+
+    def _fill_controls(self, ctrl_traj: np.ndarray) -> None:
+        """The coarse rows of every step (where the episode starts); the fine ones follow at
+        the first grasp (``_to_fine``), or now for an all-fine world."""
+        self._ctrl_traj = ctrl_traj
+        if self.coarse_until_grasp:
+            self._ramp_rows(self._coarse_rows, ctrl_traj, 0)
+        else:
+            self._ramp_rows(self._commands_by_step, ctrl_traj, 0)
+
+    def _episode(self, ctrl_traj, out, episode, on_step=None) -> None:
+        """The base's episode from the coarse settings (the fine ones for an all-fine world);
+        the model back at the fine ones after it."""
+        self.grasp_step = -1
+        self.step_substeps[:] = 0
+        self._use(self.coarse if self.coarse_until_grasp else self.fine)
+        try:
+            super()._episode(ctrl_traj, out, episode, on_step)
+        finally:
+            self._use(self.fine)
+
+    def _to_fine(self) -> None:
+        """The switch, at a grasp (``ContactRules.before_grasp``): the fine settings, and the
+        fine rows of the steps after the grasping one. Nothing but the arm has moved so far
+        (a deadbeat servo reaches its target from any velocity), so the state carries over."""
+        if self.physics is self.fine:
+            return
+        self.grasp_step = self._last_step
+        self._ramp_rows(self._commands_by_step, self._ctrl_traj, self._last_step + 1)
+        self._use(self.fine)
+
+    def _advance(self, controls: np.ndarray, t: int, u: int, episode: int, fresh: bool = False) -> None:
+        """The base's, from the rows of the settings in use."""
+        if self.physics is self.coarse:
+            controls = self._coarse_inputs[0]
+        self._last_step = u
+        self.step_substeps[t:u + 1] = self.physics.substeps
+        super()._advance(controls, t, u, episode, fresh)
 
     def _control_step(self, t: int) -> None:
         """The substeps of control step t one by one, each with its ramped command."""
         model, data = self.model, self.data
         ctrl = data.ctrl
-        for row in self._commands_by_step[t]:
+        rows = self._rows[t]
+        self._last_step = t
+        self.step_substeps[t] = len(rows)
+        for row in rows:
             ctrl[:] = row
             mujoco.mj_step(model, data)
 
     def _settle(self) -> None:
-        """Step on, commands held, until every stick and ball dof is at rest or the limit."""
+        """Step on, commands held, until every stick and ball dof is at rest or the limit
+        (with no grasp nothing has moved: no step)."""
         model, data, watch = self.model, self.data, self._watch
         steps = 0
         while np.abs(data.qvel[watch]).max() >= REST_SPEED:
             if steps == SETTLE_LIMIT:
                 self.unsettled += 1
                 break
-            mujoco.mj_step(model, data, self.substeps)
+            mujoco.mj_step(model, data, self.physics.substeps)
             steps += 1
         if steps:
             mujoco.mj_kinematics(model, data)
