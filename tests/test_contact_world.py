@@ -246,7 +246,10 @@ def test_an_episode_without_a_grasp_costs_about_the_magnet_worlds(world, fine, m
             best = min(best, (time.process_time() - t) / len(quiet))
         return best
     c, m, f = cost(world), cost(magnet), cost(fine, 1)
-    assert c < 2.5 * m and f > 5 * c, (c, m, f)
+    # measured on the 2-core VM beside a study: c / m 1.2-1.8, f / c 13-18 (3 against 68
+    # substeps); the bounds leave room for a loaded machine (the substep counts
+    # themselves are tested exactly above)
+    assert c < 4 * m and f > 5 * c, (c, m, f)
 
 
 def test_arm_grasp_and_samples_are_planar_tools(world, magnet, searched):
