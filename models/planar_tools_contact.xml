@@ -34,13 +34,15 @@
   and the deadbeat gains of that timestep, derived from the ones below by kp, gain, weld
   stiffness ~ 1 / h^2 and kv, weld damping ~ 1 / h (kp = 5625, kv = 75, gainprm =
   pi x 5625 for the arm; 56.25, 0.75, gainprm and offset 1.125 for the fingers; welds
-  -5625 -75: models/planar_tools.xml's numbers), checked deadbeat at load. The grasp
-  switches to the settings below, and every later step and the settling run at them
-  (planar_contact.py; docs/contact.md#coarse-until-the-first-grasp). The contacts' solref
-  and the damping below are the fine timestep's only: before a grasp no contact happens
-  and every damped dof is at rest.
-  The cost: 68 physics steps per control step from the grasp on, where planar_tools takes
-  3 (docs/contact.md has the episodes per second).
+  -5625 -75: models/planar_tools.xml's numbers), checked deadbeat at load. From the
+  grasp on, each control step runs at the settings below if a stick may touch the ball
+  during it, at the coarse ones if none can (a bound on how far the sticks and the ball
+  can move in the step: hacob_mj/envs/ball_clearance.py; docs/contact.md#fine-only-near-the-ball);
+  the coarse damping is derived from the one below so that a coasting ball travels as
+  far at either timestep. The contacts' solref below is the fine timestep's only: no
+  contact happens in a coarse step.
+  The cost: 68 physics steps for each control step near the ball, where planar_tools
+  takes 3 (docs/contact.md has the episodes per second).
 
   Contacts (contype / conaffinity): the stick geoms (capsule, handle and magnet spheres)
   have contype 2, the ball conaffinity 2, everything else 0 and 0: a stick touches the

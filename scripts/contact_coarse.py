@@ -1,13 +1,16 @@
-"""The contact world coarse until the first grasp against the same world fine all along
-(``MujocoContactWorld(coarse_until_grasp=False)``): how close the outcomes are on grasping
-and ball-moving episodes, and the CPU time per episode on a learner's motor vectors.
+"""The contact world's coarse steps against the same world fine all along
+(``MujocoContactWorld(coarse_until_grasp=False)``): the world as it is (coarse until the
+first grasp, and after it wherever a step is clear of the ball) and coarse until the first
+grasp only (``coarse_clear_of_ball=False``). How close the outcomes are on grasping and
+ball-moving episodes, and the CPU time per episode on a learner's motor vectors.
 
     .venv/bin/python scripts/contact_coarse.py [--trial runs/.../trial-35.npz] [--json FILE]
 
-Prints the numbers docs/contact.md#coarse-until-the-first-grasp quotes. The grasping and
+Prints the numbers docs/contact.md#coarse-until-the-first-grasp and
+docs/contact.md#fine-only-near-the-ball quote. The grasping and
 ball-moving episodes are ``bench.world.search_episodes(kinematic, 300, 100, seed=3,
 scan=40000)``. The cost: per range of the trial's iterations, every 100th motor vector,
-both worlds timed by ``time.process_time`` in turn, 50 episodes at a time, each episode
+the worlds timed by ``time.process_time`` in turn, 50 episodes at a time, each episode
 through ``World.execute`` (the learner's path).
 """
 from __future__ import annotations
@@ -45,18 +48,24 @@ def agreement(coarse, fine, M) -> dict:
     return out
 
 
-def cost(coarse, fine, M, chunk: int = 50) -> dict:
-    """CPU ms per episode of both worlds on M, timed in turn, chunk by chunk."""
-    spent = {"fine": 0.0, "coarse": 0.0}
-    grasped = 0
+def cost(worlds: dict, M, chunk: int = 50) -> dict:
+    """CPU ms per episode of each world on M, timed in turn, chunk by chunk; the episodes
+    that grasp, and the share of their control steps after the grasp that ran fine (in
+    the world named "clear")."""
+    spent = dict.fromkeys(worlds, 0.0)
+    grasped = after = fine_after = 0
     for start in range(0, len(M), chunk):
-        for name, world in (("fine", fine), ("coarse", coarse)):
+        for name, world in worlds.items():
             t = time.process_time()
             for m in M[start:start + chunk]:
                 world.execute(m)
-                grasped += name == "coarse" and world.grasp_step >= 0
+                if name == "clear" and world.grasp_step >= 0:
+                    grasped += 1
+                    later = world.step_substeps[world.grasp_step + 1:]
+                    after += len(later)
+                    fine_after += int((later == world.substeps).sum())
             spent[name] += time.process_time() - t
-    return {"episodes": len(M), "grasped": int(grasped),
+    return {"episodes": len(M), "grasped": int(grasped), "fine_share_after_grasp": fine_after / max(after, 1),
             **{f"{k}_ms": 1e3 * v / len(M) for k, v in spent.items()}}
 
 
@@ -65,17 +74,20 @@ def main(argv=None) -> int:
     ap.add_argument("--trial", default=TRIAL)
     ap.add_argument("--json")
     args = ap.parse_args(argv)
-    coarse, fine = MujocoContactWorld(), MujocoContactWorld(coarse_until_grasp=False)
+    fine = MujocoContactWorld(coarse_until_grasp=False)
+    worlds = {"fine": fine, "grasp": MujocoContactWorld(coarse_clear_of_ball=False), "clear": MujocoContactWorld()}
     stick, obj = search_episodes(envs.load("planar_tools_kinematic"), 300, 100, seed=3, scan=40000)
-    res = {"grasping": agreement(coarse, fine, stick), "ball_moving": agreement(coarse, fine, obj)}
-    for k in ("grasping", "ball_moving"):
-        print(k, json.dumps(res[k]))
+    res = {}
+    for name in ("grasp", "clear"):
+        for k, M in (("grasping", stick), ("ball_moving", obj)):
+            res[f"{name}_{k}"] = a = agreement(worlds[name], fine, M)
+            print(f"{name} against fine, {k}:", json.dumps(a))
     m = np.asarray(trial_log.load(args.trial).m)
     res["cost"] = {}
     for lo, hi in RANGES:
-        res["cost"][f"{lo}-{hi}"] = c = cost(coarse, fine, m[lo:hi:100])
+        res["cost"][f"{lo}-{hi}"] = c = cost(worlds, m[lo:hi:100])
         print(f"iterations {lo}-{hi}:", json.dumps(c))
-    total = {k: sum(c[k] for c in res["cost"].values()) / len(RANGES) for k in ("fine_ms", "coarse_ms")}
+    total = {k: sum(c[k] for c in res["cost"].values()) / len(RANGES) for k in (f"{w}_ms" for w in worlds)}
     res["trial_100k_min"] = {k[:-3]: v * 1e5 / 1e3 / 60 for k, v in total.items()}
     print("a 100k trial's episodes, minutes:", json.dumps(res["trial_100k_min"]))
     if args.json:

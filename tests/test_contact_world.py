@@ -16,6 +16,7 @@ import pytest
 
 from hacob_mj import envs
 from hacob_mj.bench.world import search_episodes
+from hacob_mj.dmp import N_STEPS
 from hacob_mj.envs import planar_contact as C
 from hacob_mj.envs import planar_spec as P
 from hacob_mj.envs.planar_contact import MujocoContactWorld
@@ -39,6 +40,13 @@ def world():
 def fine():
     """The contact world with every step at the fine settings (the reference)."""
     return MujocoContactWorld(coarse_until_grasp=False)
+
+
+@pytest.fixture(scope="module")
+def until_grasp():
+    """Coarse until the first grasp, every later step fine (the world before its steps
+    clear of the ball went coarse)."""
+    return MujocoContactWorld(coarse_clear_of_ball=False)
 
 
 @pytest.fixture(scope="module")
@@ -198,10 +206,12 @@ def test_an_episode_without_a_grasp_runs_coarse_sticks_and_ball_exactly_at_rest(
     assert 0 < np.abs(S[:, HAND] - R[:, HAND]).max() < 1e-5
 
 
-def test_a_grasp_switches_to_the_fine_settings_after_the_grasping_step(world, fine, searched):
-    """Grasping episodes: coarse up to the step at whose end the stick is grasped, fine
-    from the next one (the timestep the model has at each step's end, and the substeps each
-    step ran); the outcome is the all-fine world's within 1e-5 (hand) and 1e-4 (sticks)."""
+def test_a_grasp_switches_to_the_fine_settings_after_the_grasping_step(until_grasp, fine, searched):
+    """Grasping episodes, coarse until the grasp only: coarse up to the step at whose end
+    the stick is grasped, fine from the next one (the timestep the model has at each step's
+    end, and the substeps each step ran); the outcome is the all-fine world's within 1e-5
+    (hand) and 1e-4 (sticks)."""
+    world = until_grasp
     M = searched[0][:12]
     for m in M:
         h = []
@@ -215,6 +225,117 @@ def test_a_grasp_switches_to_the_fine_settings_after_the_grasping_step(world, fi
     S, R = world.execute_batch(M), fine.execute_batch(M)
     assert np.abs(S[:, HAND] - R[:, HAND]).max() < 1e-5
     assert np.abs(S[:, MAGNETS] - R[:, MAGNETS]).max() < 1e-4
+
+
+def contact_steps(world, M):
+    """Per episode of M (run step by step), the substeps each control step ran, whether a
+    contact existed at any of its substeps, and the first grasp's step; the worst excess
+    of a held stick's handle or magnet displacement over the clearance bound, and the
+    largest ratio of the two, in the steps that ran coarse with a stick held."""
+    model, data, rules, cl = world.model, world.data, world.rules, world.clearance
+    touched, worst = [], [-math.inf, 0.0]
+
+    def stepping(t):                          # world._control_step, watching every substep
+        world._choose(t)
+        held = [i for i, x in enumerate(rules.held) if x]
+        coarse = world.physics is world.coarse
+        if coarse and held:
+            traj, act = world._ctrl_traj, world._ramped
+            prev = traj[t - 1, act] if t else world._ramp_start
+            q = data.qpos[cl.qpos_adr].copy()
+            span = np.maximum(np.abs(math.pi * prev - q), np.abs(math.pi * traj[t, act] - q))
+            start = {i: (data.site_xpos[rules.handle_site[i]][:2].copy(),
+                         data.site_xpos[rules.magnet_site[i]][:2].copy()) for i in held}
+        contact = False
+        rows = world._rows[t]
+        for row in rows:
+            data.ctrl[:] = row
+            mujoco.mj_step(model, data)
+            contact |= data.ncon > 0
+            if coarse and held:
+                mujoco.mj_kinematics(model, data)
+                for i in held:
+                    bound = float(span @ cl.rho[i])
+                    moved = max(np.linalg.norm(data.site_xpos[rules.handle_site[i]][:2] - start[i][0]),
+                                np.linalg.norm(data.site_xpos[rules.magnet_site[i]][:2] - start[i][1]))
+                    worst[0] = max(worst[0], moved - bound)
+                    if bound > 0.05:
+                        worst[1] = max(worst[1], moved / bound)
+        world.step_substeps[t] = len(rows)
+        touched[-1][t] = contact
+
+    world._control_step = stepping
+    substeps, grasps = [], []
+    try:
+        for m in M:
+            touched.append(np.zeros(N_STEPS, dtype=bool))
+            world.run_episode(m)
+            substeps.append(world.step_substeps.copy())
+            grasps.append(world.grasp_step)
+    finally:
+        del world._control_step
+    return np.array(substeps), np.array(touched), np.array(grasps), worst
+
+
+def test_after_the_grasp_only_steps_clear_of_the_ball_run_coarse(world, fine, searched, pushing):
+    """Grasping and ball-moving episodes, every step under the rules: no step that ran
+    coarse had a contact at any substep, some steps after a grasp ran coarse (most, in
+    grasping episodes: measured 0.85) and every step with a contact ran fine; a held
+    stick's ends moved no farther than the clearance's bound, which is nearly tight
+    (measured: 1.9e-3 m under it at worst, 0.955 of it at most); the outcomes are the
+    all-fine world's: same categories, hand within 1e-5, sticks 1e-4 (measured 2.3e-5),
+    ball 1e-3 (measured 1.5e-5)."""
+    from hacob_mj.analysis.behaviour import behaviour
+    M = np.concatenate([searched[0][:20], pushing[0]])
+    substeps, touched, grasps, (excess, ratio) = contact_steps(world, M)
+    coarse = substeps == 3
+    assert not (coarse & touched).any()
+    assert touched.sum() >= 16 and (substeps[touched] == 68).all()
+    assert (grasps >= 0).all()
+    after = np.arange(N_STEPS)[None, :] > grasps[:, None]
+    assert (coarse[~after]).all()                      # up to the grasp: coarse, as before
+    assert 0.7 < coarse[:20][after[:20]].mean() < 1.0
+    assert excess < 0 and ratio > 0.9
+    S, R = world.execute_batch(M), fine.execute_batch(M)
+    rule = world.spec.behaviour
+    assert (behaviour(S, rule) == behaviour(R, rule)).all()
+    assert np.abs(S[:, HAND] - R[:, HAND]).max() < 1e-5
+    assert np.abs(S[:, MAGNETS] - R[:, MAGNETS]).max() < 1e-4
+    assert np.abs(S[:, BALL] - R[:, BALL]).max() < 1e-3
+
+
+def test_the_clearance_bounds_a_sweep_a_coasting_ball_and_a_moving_free_stick():
+    """Stick 1 held, the arm still, far from the ball: clear. A command that sweeps the
+    stick over the ball is not; a ball coasting towards the stick is clear while it cannot
+    close the gap within the control step (speed x 0.04 s under the gap less the reach);
+    a free stick must move slower than the rest speed."""
+    world = MujocoContactWorld()
+    q_grasp = offset_from(HANDLE1, 0.05, q0=(0.5, 0.3, 0.2))
+    here = np.array([0.5, 0.0, 0.0])                  # stretched to the left, stick 1 along the arm
+    rec = world.run_commands(trajectory([(0, q_grasp, OPEN), (5, q_grasp, CLOSED), (10, here, CLOSED)]))
+    assert rec["held"][-1, 0] and not rec["held"][-1, 1]
+    assert (rec["ball"][-1] == REST_BALL).all()
+    cl, data = world.clearance, world.data
+    assert cl.clear(here, here)
+    turn = here - np.array([1.0, 0.0, 0.0])            # joint 1 by pi: over the top, through the ball
+    assert not cl.clear(here, turn) and not cl.clear(turn, here)
+    # the ball's gap to each stick's axis, by sampling the axis; the speed that closes
+    # the nearer one (less its reach) within one control step
+    closing = math.inf
+    for i in range(2):
+        a, b = data.site_xpos[cl.handle[i]][:2], data.site_xpos[cl.magnet[i]][:2]
+        gap = np.linalg.norm(a + np.linspace(0, 1, 100001)[:, None] * (b - a) - REST_BALL, axis=1).min()
+        assert 0.3 < gap
+        closing = min(closing, (gap - cl.reach[i]) / C.CONTROL_STEP)
+    for speed, clear in ((1e-12, True), (0.99 * closing, True), (1.01 * closing, False)):
+        data.qvel[cl.ball_dofs[0]] = -speed
+        assert cl.clear(here, here) is clear, speed
+    data.qvel[cl.ball_dofs[0]] = 0.0
+    for speed, clear in ((0.5 * C.REST_SPEED, True), (C.REST_SPEED, False)):
+        data.qvel[cl.stick_dofs[1][2]] = speed
+        assert cl.clear(here, here) is clear, speed
+    data.qvel[cl.stick_dofs[1][2]] = 0.0
+    assert cl.clear(here, here)
 
 
 def test_the_ball_moving_episodes_move_the_ball_as_all_fine(world, fine, pushing):

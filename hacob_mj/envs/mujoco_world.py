@@ -290,6 +290,13 @@ class MujocoToolWorld(World):
             self.data.ctrl[:] = controls[t * nsub, :self.model.nu]
             self._control_step(t)
             return
+        self._run_rows(controls[t * nsub:(u + 1) * nsub], episode, fresh)
+
+    def _run_rows(self, rows: np.ndarray, episode: int, fresh: bool = False) -> None:
+        """Physics steps from the current state (``fresh``: from the state at rest), one
+        per row of ``rows`` (a slice of an inputs buffer: the commands, then the welds'
+        on/off, written here), in one ``mujoco.rollout`` call: the bits of as many
+        ``mj_step`` calls."""
         model, data = self.model, self.data
         if fresh:                            # the episode's start: the state at rest
             self._state0[0] = self._rest
@@ -297,7 +304,6 @@ class MujocoToolWorld(World):
             if np.count_nonzero(self._warnings):     # the counts since the last rollout, which
                 check_warnings(data, episode)        # a rollout clears; its own: at the next check
             mujoco.mj_getState(model, data, self._state0[0], _FULLPHYSICS)
-        rows = controls[t * nsub:(u + 1) * nsub]
         rows[:, model.nu:] = data.eq_active
         self._rollout.rollout_.rollout(self._models, self._datas, len(rows), _INPUTS, self._state0, None,
                                        rows[None], None, None, None)

@@ -20,7 +20,9 @@ rest, no weld on, the arm's geoms touch nothing): no contact can happen, so thos
 steps run at the coarse settings, those of ``planar_tools`` (``hacob_coarse_substeps`` = 3
 substeps, the deadbeat gains of that timestep: ``PhysicsSettings.retimed``). The grasp
 switches the physics to the MJCF's fine settings (68 substeps) before it places the
-stick, and every later step and the settling run at them (docs/contact.md#coarse-until-the-first-grasp).
+stick (docs/contact.md#coarse-until-the-first-grasp). From there on each control step,
+and each settling step, runs fine if a stick may touch the ball during it and coarse
+(without the ramp) if none can (``ball_clearance``; docs/contact.md#fine-only-near-the-ball).
 Between episodes the model holds the MJCF's (fine) settings.
 
 The load checks (``check_contact_model``, beside ``deadbeat.check_model``) refuse a model
@@ -39,6 +41,8 @@ import numpy as np
 from ..dmp import DEFAULT_DMP, N_STEPS
 from ..paths import model_path
 from . import deadbeat
+from .ball_clearance import BallClearance
+from .mujoco_world import ramp_weights
 from .planar_mujoco import MujocoPlanarWorld, PlanarRules
 from .rule_config import RuleConfig
 from .spec import WorldSpec
@@ -96,6 +100,18 @@ def _body_geoms(model, body: int) -> list[int]:
 def _collide(model, g1: int, g2: int) -> bool:
     return bool(model.geom_contype[g1] & model.geom_conaffinity[g2] or
                 model.geom_contype[g2] & model.geom_conaffinity[g1])
+
+
+def dof_inertia(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+    """Each dof's own inertia (the mass matrix's diagonal: a slide's mass, a hinge's
+    inertia about its axis) in the configuration ``data`` holds."""
+    unit, column, out = np.zeros(model.nv), np.zeros(model.nv), np.empty(model.nv)
+    for d in range(model.nv):
+        unit[:] = 0.0
+        unit[d] = 1.0
+        mujoco.mj_mulM(model, data, column, unit)
+        out[d] = column[d]
+    return out
 
 
 def check_contact_model(model: mujoco.MjModel, data: mujoco.MjData, rules, where: str) -> dict:
@@ -169,14 +185,11 @@ def check_contact_model(model: mujoco.MjModel, data: mujoco.MjData, rules, where
     # the limit from the fastest push (velocity decays as exp(-t / tau))
     if model.opt.disableflags & int(D.mjDSBL_DAMPER):
         raise ValueError(f"{where}: joint damping is disabled (flag damper): the ball would never come to rest")
-    unit, column = np.zeros(model.nv), np.zeros(model.nv)
     dofs = [int(d) for d in rules.ball_dofs] + [int(d) for s in rules.stick_dofs for d in s]
+    inertias = dof_inertia(model, data)
     tau_max = 0.0
     for d in dofs:
-        unit[:] = 0.0
-        unit[d] = 1.0
-        mujoco.mj_mulM(model, data, column, unit)
-        inertia = float(column[d])                   # the dof's own: mass, or inertia about its axis
+        inertia = float(inertias[d])
         b = float(model.dof_damping[d])
         joint = _name(model, mujoco.mjtObj.mjOBJ_JOINT, int(model.dof_jntid[d]))
         if b <= 0:
@@ -214,29 +227,40 @@ def coarse_substeps_of(model: mujoco.MjModel, substeps: int) -> int:
 @dataclass(frozen=True, eq=False)
 class PhysicsSettings:
     """What follows the timestep in the contact world: the timestep, the servos' gain and
-    bias (``actuator_gainprm[:, 0]``, ``actuator_biasprm[:, :3]``) and the grasp welds'
-    solref. The contacts' solref and the damping are the fine settings' only: before the
-    first grasp no contact happens and every damped dof is at rest."""
+    bias (``actuator_gainprm[:, 0]``, ``actuator_biasprm[:, :3]``), the grasp welds'
+    solref and the joints' damping (``dof_damping``). The contacts' solref is the fine
+    settings' only: a coarse step is one that no contact can happen in."""
     substeps: int
     timestep: float
     gain: np.ndarray
     bias: np.ndarray
     weld_solref: np.ndarray
+    damping: np.ndarray
 
     @classmethod
     def of(cls, model: mujoco.MjModel, welds: np.ndarray, substeps: int) -> "PhysicsSettings":
         """The model's current settings, ``substeps`` per control step."""
         return cls(substeps, float(model.opt.timestep), model.actuator_gainprm[:, 0].copy(),
-                   model.actuator_biasprm[:, :3].copy(), model.eq_solref[welds].copy())
+                   model.actuator_biasprm[:, :3].copy(), model.eq_solref[welds].copy(),
+                   model.dof_damping.copy())
 
-    def retimed(self, substeps: int) -> "PhysicsSettings":
+    def retimed(self, substeps: int, inertia: np.ndarray) -> "PhysicsSettings":
         """The same servos and welds at ``substeps`` per control step, still deadbeat: kp
         (and the gain and offset that scale with it) and a weld's stiffness go as 1 / h^2,
-        kv and a weld's damping as 1 / h (deadbeat.py)."""
+        kv and a weld's damping as 1 / h (deadbeat.py). A damped dof of inertia I
+        (``inertia``: each dof's own, the mass matrix's diagonal) keeps the distance it
+        coasts from a given speed: explicit Euler at step h with damping b coasts
+        v (I / b - h), so the new damping is I / (I / b - h_self + h), and a ball that
+        changes settings mid-coast comes to rest where it would have at either one
+        (docs/contact.md#fine-only-near-the-ball)."""
         h = CONTROL_STEP / substeps
         r = self.timestep / h
         bias = self.bias * np.array([r * r, r * r, r])
-        return PhysicsSettings(substeps, h, self.gain * (r * r), bias, self.weld_solref * np.array([r * r, r]))
+        damped = self.damping > 0
+        damping = self.damping.copy()
+        damping[damped] = inertia[damped] / (inertia[damped] / self.damping[damped] - self.timestep + h)
+        return PhysicsSettings(substeps, h, self.gain * (r * r), bias, self.weld_solref * np.array([r * r, r]),
+                               damping)
 
     def apply(self, model: mujoco.MjModel, welds: np.ndarray) -> None:
         """Write these settings into the model, in place (assigned, never scaled: the same
@@ -245,6 +269,7 @@ class PhysicsSettings:
         model.actuator_gainprm[:, 0] = self.gain
         model.actuator_biasprm[:, :3] = self.bias
         model.eq_solref[welds] = self.weld_solref
+        model.dof_damping[:] = self.damping
 
 
 def _nothing() -> None:
@@ -266,20 +291,23 @@ class ContactRules(PlanarRules):
 
 class MujocoContactWorld(MujocoPlanarWorld):
     """The planar world whose sticks push the ball. ``xml_path`` selects another MJCF
-    (same names), ``spec`` another spec (``MujocoPlanarWorld``'s); ``coarse_until_grasp``
-    False runs every step at the fine settings (for validation: docs/contact.md).
+    (same names), ``spec`` another spec (``MujocoPlanarWorld``'s). ``coarse_until_grasp``
+    False runs every step at the fine settings; ``coarse_clear_of_ball`` False runs every
+    step from the first grasp on fine, as the world did before its steps clear of the ball
+    went coarse (both for validation: docs/contact.md).
 
     Per episode, for inspection: ``grasp_step``, the control step at whose end the first
     grasp happened (-1: none), up to which the steps ran coarse; ``step_substeps`` (50,),
-    the physics steps each control step ran; ``settle_steps``, the control steps the
-    episode stepped on (fine); ``unsettled``: the episodes that reached ``SETTLE_LIMIT``
-    still moving."""
+    the physics steps each control step ran (after the grasp: coarse where the step was
+    clear of the ball, ``ball_clearance``); ``settle_steps``, the control steps the
+    episode stepped on, ``settle_substeps`` their physics steps; ``unsettled``: the
+    episodes that reached ``SETTLE_LIMIT`` still moving."""
 
     rules_class = ContactRules
 
     def __init__(self, name: str = "planar_tools_contact", xml_path: str | Path | None = None,
                  rules: RuleConfig = CONTACT_RULES, dmp: str = DEFAULT_DMP, spec: WorldSpec | None = None,
-                 coarse_until_grasp: bool = True):
+                 coarse_until_grasp: bool = True, coarse_clear_of_ball: bool = True):
         super().__init__(name, xml_path if xml_path is not None else model_path(MODEL_FILE), rules, dmp, spec)
         model = self.model
         if abs(self.substeps * model.opt.timestep - CONTROL_STEP) > 1e-12:
@@ -289,7 +317,7 @@ class MujocoContactWorld(MujocoPlanarWorld):
         # the fine settings (the MJCF's) and the coarse ones, checked deadbeat at their timestep
         welds = self.rules.welds
         self.fine = PhysicsSettings.of(model, welds, self.substeps)
-        self.coarse = self.fine.retimed(coarse_substeps_of(model, self.substeps))
+        self.coarse = self.fine.retimed(coarse_substeps_of(model, self.substeps), dof_inertia(model, self.data))
         self.coarse.apply(model, welds)
         try:
             where = f"{self.xml_path} at {COARSE_NUMERIC} = {self.coarse.substeps}"
@@ -298,6 +326,7 @@ class MujocoContactWorld(MujocoPlanarWorld):
         finally:
             self.fine.apply(model, welds)
         self.coarse_until_grasp = bool(coarse_until_grasp)
+        self.coarse_clear_of_ball = self.coarse_until_grasp and bool(coarse_clear_of_ball)
         self.physics = self.fine                  # the settings the model holds now
         # the ramped actuators, the arm's hinges (the fingers' command stays a step: its
         # sign is the gripper state), and the command that holds each at its rest angle
@@ -317,10 +346,14 @@ class MujocoContactWorld(MujocoPlanarWorld):
         self._ctrl_traj = None
         self._last_step = -1
         self.rules.before_grasp = self._to_fine
+        self.clearance = BallClearance(model, self.data, self.rules, self._ramped, REST_SPEED, CONTROL_STEP)
+        self._grasped = False                 # this episode's first grasp has happened
+        self._episode_number = 0              # the batch's, for the warnings' messages
         self._watch = np.concatenate([self.rules.ball_dofs, *self.rules.stick_dofs]).astype(int)
         self.grasp_step = -1
         self.step_substeps = np.zeros(N_STEPS, dtype=int)
         self.settle_steps = 0
+        self.settle_substeps = 0
         self.unsettled = 0
 
     def _use(self, settings: PhysicsSettings) -> None:
@@ -328,13 +361,12 @@ class MujocoContactWorld(MujocoPlanarWorld):
         self.physics = settings
         self._rows = self._coarse_rows if settings is self.coarse else self._commands_by_step
 
-    def _ramp_rows(self, rows: np.ndarray, ctrl_traj: np.ndarray, first: int) -> None:
+    def _ramp_rows(self, rows: np.ndarray, ctrl_traj: np.ndarray, first: int, ramp: int | None = None) -> None:
         """rows[t] for control steps t >= first: at substep j of n, joint command
-        (1 - w) c[t-1] + w c[t] with w = (j + 1) / n (exactly 1 at the last; c[-1]: the
-        rest angles), the gripper's c[t]."""
+        (1 - w) c[t-1] + w c[t] with w = (j + 1) / ramp over the first ``ramp`` substeps
+        (default n), exactly 1 from there on (c[-1]: the rest angles); the gripper's c[t]."""
         n = rows.shape[1]
-        w = np.arange(1, n + 1, dtype=float) / n
-        w[-1] = 1.0
+        w = ramp_weights(n if ramp is None else ramp, n)
         rows[first:] = ctrl_traj[first:, None, :]
         cur = ctrl_traj[:, self._ramped]
         prev = self._prev
@@ -356,6 +388,8 @@ class MujocoContactWorld(MujocoPlanarWorld):
         """The base's episode from the coarse settings (the fine ones for an all-fine world);
         the model back at the fine ones after it."""
         self.grasp_step = -1
+        self._grasped = False
+        self._episode_number = episode
         self.step_substeps[:] = 0
         self._use(self.coarse if self.coarse_until_grasp else self.fine)
         try:
@@ -367,14 +401,35 @@ class MujocoContactWorld(MujocoPlanarWorld):
         """The switch, at a grasp (``ContactRules.before_grasp``): the fine settings, and the
         fine rows of the steps after the grasping one. Nothing but the arm has moved so far
         (a deadbeat servo reaches its target from any velocity), so the state carries over."""
-        if self.physics is self.fine:
+        if self._grasped or not self.coarse_until_grasp:
             return
+        self._grasped = True
         self.grasp_step = self._last_step
         self._ramp_rows(self._commands_by_step, self._ctrl_traj, self._last_step + 1)
+        if self.coarse_clear_of_ball:       # a clear step: planar_tools' rows (no ramp)
+            self._ramp_rows(self._coarse_rows, self._ctrl_traj, self._last_step + 1, ramp=1)
         self._use(self.fine)
 
+    def _choose(self, t: int) -> None:
+        """After the first grasp, the settings of control step ``t`` (``t`` = 50 and on:
+        a settling step, the last commands held): coarse if it is clear of the ball."""
+        if not (self._grasped and self.coarse_clear_of_ball):
+            return
+        traj, act = self._ctrl_traj, self._ramped
+        if t < N_STEPS:
+            prev = traj[t - 1, act] if t else self._ramp_start
+            cmd = traj[t, act]
+        else:
+            prev = cmd = traj[-1, act]
+        settings = self.coarse if self.clearance.clear(prev, cmd) else self.fine
+        if settings is not self.physics:
+            self._use(settings)
+
     def _advance(self, controls: np.ndarray, t: int, u: int, episode: int, fresh: bool = False) -> None:
-        """The base's, from the rows of the settings in use."""
+        """The base's, from the rows of the settings in use (after the first grasp: chosen
+        at the stretch's first step; with nothing held the arm alone cannot touch the ball,
+        so a stretch clear at its start stays clear)."""
+        self._choose(t)
         if self.physics is self.coarse:
             controls = self._coarse_inputs[0]
         self._last_step = u
@@ -382,27 +437,41 @@ class MujocoContactWorld(MujocoPlanarWorld):
         super()._advance(controls, t, u, episode, fresh)
 
     def _control_step(self, t: int) -> None:
-        """The substeps of control step t one by one, each with its ramped command."""
+        """The substeps of control step t, each with its ramped command (after the first
+        grasp at the settings ``_choose`` gives): the fine ones in one rollout (the bits of
+        the same ``mj_step`` calls one by one), the coarse ones one by one."""
+        self._choose(t)
         model, data = self.model, self.data
         ctrl = data.ctrl
         rows = self._rows[t]
+        n = len(rows)
         self._last_step = t
-        self.step_substeps[t] = len(rows)
+        self.step_substeps[t] = n
+        if self.physics is self.fine:
+            self._run_rows(self._inputs[0, t * n:(t + 1) * n], self._episode_number)
+            ctrl[:] = rows[-1]
+            return
         for row in rows:
             ctrl[:] = row
             mujoco.mj_step(model, data)
 
     def _settle(self) -> None:
         """Step on, commands held, until every stick and ball dof is at rest or the limit
-        (with no grasp nothing has moved: no step)."""
+        (with no grasp nothing has moved: no step); each step at the settings ``_choose``
+        gives."""
         model, data, watch = self.model, self.data, self._watch
-        steps = 0
+        steps = substeps = 0
         while np.abs(data.qvel[watch]).max() >= REST_SPEED:
             if steps == SETTLE_LIMIT:
                 self.unsettled += 1
                 break
+            if steps and self.coarse_clear_of_ball:
+                mujoco.mj_kinematics(model, data)        # the clearance reads positions
+            self._choose(N_STEPS + steps)
             mujoco.mj_step(model, data, self.physics.substeps)
             steps += 1
+            substeps += self.physics.substeps
         if steps:
             mujoco.mj_kinematics(model, data)
         self.settle_steps = steps
+        self.settle_substeps = substeps
