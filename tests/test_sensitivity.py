@@ -75,3 +75,26 @@ def test_the_sensitivity_suites_vary_one_thing_each(name):
     assert suite.iterations == 30_000 and len(suite.seeds) == 20
     for c in suite.conditions:
         assert len(c.overrides) <= 1 and (c.label == c.name) == (not c.overrides)
+
+
+def test_several_folders_are_read_as_their_union_and_a_trial_twice_is_refused(sens, tmp_path):
+    """The DMP dimension reads its pydmps2014 rows from another study's folders: the
+    trials of every folder, each once; the report names every folder."""
+    other = tmp_path / "other"
+    write(other, "dmp-H-P-AMB", "H-P-AMB", env="planar_tools_kinematic_explauto2016", seeds=(0, 1))
+    trials = load([sens, other])
+    assert len(trials) == len(load(sens)) + 2
+    rows = {(r["condition"], r["variant"]): r for r in table(trials, KIN)["rows"]}
+    assert rows[("H-P-AMB", "world=planar_tools_kinematic_explauto2016")]["trials"] == 2
+    main = tmp_path / "main"
+    write(main, "H-P-AMB", "H-P-AMB", seeds=(0, 1))
+    report = analyze(main, tmp_path / "out", sensitivity=[sens, other])
+    assert report["sensitivity"]["source"] == [str(sens), str(other)]
+    assert f"trials from `{sens}`, `{other}`" in (tmp_path / "out" / "report.md").read_text()
+    with pytest.raises(ValueError, match="the same trial as"):
+        load([sens, sens / "H-P-AMB"])
+    with pytest.raises(FileNotFoundError, match="nothing does not exist"):
+        load([sens, tmp_path / "nothing"])
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(ValueError, match="no trial files or summaries under the sensitivity folder .*empty"):
+        load([sens, tmp_path / "empty"])

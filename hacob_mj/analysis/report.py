@@ -197,12 +197,12 @@ def planned_missing(run_dir: Path, read: list[TrialSummary]) -> list[dict]:
 
 def analyze(run_dir: str | os.PathLike, out: str | os.PathLike | None = None,
             skip_bad: bool = False, files: list | None = None,
-            sensitivity: str | os.PathLike | None = None, overwrite: bool = False) -> dict:
+            sensitivity=None, overwrite: bool = False) -> dict:
     """Analyse every trial under ``run_dir`` (recursively: trial files, or their summaries
     where the trial files are absent), or only ``files`` (a suite's planned trials), and
     write report.json, report.md and the figures into ``out`` (default ``run_dir``).
-    ``sensitivity``: a folder of the sensitivity suites' trials, for their table and
-    figure. Returns the report.
+    ``sensitivity``: a folder of the sensitivity suites' trials, or a list of folders (their
+    union), for their table and figure. Returns the report.
 
     Trials of different lengths or worlds are refused (ValueError naming them); so are
     unreadable or incomplete files, unless ``skip_bad``, which lists them in the report.
@@ -233,7 +233,9 @@ def analyze(run_dir: str | os.PathLike, out: str | os.PathLike | None = None,
     if sens_trials is not None:
         from .sensitivity import figure as sensitivity_figure, table as sensitivity_table
         report["sensitivity"] = sensitivity_table(sens_trials, baseline_world=report["world"])
-        report["sensitivity"]["source"] = str(sensitivity)
+        from .sensitivity import folders_of
+        sources = [str(f) for f in folders_of(sensitivity)]
+        report["sensitivity"]["source"] = sources[0] if len(sources) == 1 else sources
         made["sensitivity"] = sensitivity_figure(report["sensitivity"], out)
     if report["iterations"] < PAPER_ITERATIONS:
         notes.insert(0, f"Trials of {report['iterations']} iterations, the paper's of {PAPER_ITERATIONS}: the "

@@ -1,8 +1,8 @@
 """How the paper's findings move with choices the paper did not fix:
 the nearest-neighbour tie rule, the clipping of the DMP commands, the flat goal space, the
-exploration noise. The suites ``tasks/sensitivity.toml`` and
-``tasks/sensitivity_unclipped.toml`` run them; this reads their trials (trial files or
-summaries) and gives one table and one figure for the kinematic study's report.
+exploration noise, the DMP set. The suites ``tasks/sensitivity*.toml`` run them; this reads
+their trials (trial files or summaries, from one folder or several) and gives one table and
+one figure for the kinematic study's report.
 
 A trial's variant is read from the trial itself, not from its label: its configuration
 against that of the paper condition it is closest to (fewest fields changed), and its
@@ -28,15 +28,25 @@ from .trial_measures import TrialSummary, load_summaries
 BASELINE = "baseline"
 
 
-def load(folder: str | os.PathLike, skip_bad: bool = False) -> list[TrialSummary]:
-    """The sensitivity trials under ``folder``; they must all have one length."""
-    files = find_inputs(folder)
-    if not files:
-        raise ValueError(f"no trial files or summaries under the sensitivity folder {folder}")
+def folders_of(source) -> list[Path]:
+    """``source`` (one folder, or a list of them) as a list of paths."""
+    return [Path(source)] if isinstance(source, (str, os.PathLike)) else [Path(f) for f in source]
+
+
+def load(source, skip_bad: bool = False) -> list[TrialSummary]:
+    """The sensitivity trials under ``source``: a folder, or several (their union; a trial
+    found twice is refused, naming both files). They must all have one length."""
+    files = []
+    for folder in folders_of(source):
+        found = find_inputs(folder)
+        if not found:
+            raise ValueError(f"no trial files or summaries under the sensitivity folder {folder}")
+        files += found
     trials, _ = load_summaries(files, skip_bad=skip_bad)
     lengths = sorted({t.n for t in trials})
     if len(lengths) > 1:
-        raise ValueError(f"sensitivity trials under {folder} have different lengths {lengths} (episodes); "
+        where = ", ".join(str(f) for f in folders_of(source))
+        raise ValueError(f"sensitivity trials under {where} have different lengths {lengths} (episodes); "
                          "the variants are compared at one length")
     return trials
 
@@ -94,9 +104,11 @@ def table(trials: list[TrialSummary], baseline_world: str) -> dict:
 
 
 def markdown(sens: dict) -> list[str]:
+    source = sens.get("source", "?")
+    sources = ", ".join(f"`{s}`" for s in (source if isinstance(source, list) else [source]))
     lines = ["## Sensitivity: how the findings move with choices the paper did not fix", "",
-             f"Suites tasks/sensitivity.toml and tasks/sensitivity_unclipped.toml ({sens['iterations']} iterations "
-             f"per trial; trials from `{sens.get('source', '?')}`). A variant is what a trial changes from its "
+             f"Suites tasks/sensitivity*.toml ({sens['iterations']} iterations per trial; trials from "
+             f"{sources}). A variant is what a trial changes from its "
              f"paper condition on world `{sens['baseline_world']}`; p: against the baseline (waves: Fisher exact; "
              "abrupt changes and object cells: Mann-Whitney U). At this length the waves criteria and abrupt "
              "changes are compared between variants, not with the paper's Table 1.", "",

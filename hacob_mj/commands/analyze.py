@@ -24,8 +24,9 @@ def add_parser(sub) -> None:
     p.add_argument("--skip-bad", action="store_true",
                    help="analyse the readable trials and list unreadable or incomplete ones in the report "
                         "(default: refuse, naming them)")
-    p.add_argument("--sensitivity", metavar="DIR",
-                   help="the sensitivity suites' trials or summaries (tasks/sensitivity*.toml): adds their table and figure")
+    p.add_argument("--sensitivity", metavar="DIR", nargs="+",
+                   help="the sensitivity suites' trials or summaries (tasks/sensitivity*.toml), one folder or "
+                        "several (their union): adds their table and figure")
     p.set_defaults(func=main)
 
 
