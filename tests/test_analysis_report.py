@@ -97,7 +97,7 @@ def test_bad_files_are_reported_by_name(tmp_path, capsys):
     log.save(tmp_path / "F-RGB" / "trial-0005.npz")
     with pytest.raises(ValueError, match=r"2 trial file\(s\).*\n.*trial-0005.npz.*incomplete\n.*trial-0001.npz.*unreadable"):
         analyze(tmp_path)
-    report = analyze(tmp_path, skip_bad=True)
+    report = analyze(tmp_path, skip_bad=True, figures=False)
     assert report["conditions"]["H-RMB"]["trials"] == 1 and len(report["skipped"]) == 2
     assert "trial-0005.npz" in (tmp_path / "report.md").read_text()
     (tmp_path / "empty").mkdir()
@@ -143,7 +143,7 @@ def test_a_valid_short_trial_is_called_too_short(tmp_path, capsys):
     assert "trial-0.npz: too short to analyse: 130 episodes, the measures need at least 200" in err
     # the shortest trial the measures take
     hacob_mj.run_trial("planar_tools_kinematic", "H-RMB", 100, 0).save(tmp_path / "ok" / "trial-0.npz")
-    assert analyze(tmp_path / "ok")["conditions"]["H-RMB"]["trials"] == 1
+    assert analyze(tmp_path / "ok", figures=False)["conditions"]["H-RMB"]["trials"] == 1
 
 
 def test_a_measure_that_breaks_on_a_good_trial_is_not_reported_as_a_bad_file(tmp_path, monkeypatch):
@@ -315,7 +315,7 @@ def test_an_interrupted_run_is_reported_as_incomplete_at_the_top(tmp_path, capsy
     for seed in (0, 1):
         small_trial(run, seed)
     _manifest(run, done=(0, 1), pending=(2, 3), finished=False)     # as a run killed half way leaves it
-    assert cli.main(["analyze", str(run)]) == 1
+    assert cli.main(["analyze", str(run), "--no-figures"]) == 1
     captured = capsys.readouterr()
     assert "incomplete: 2 planned trial(s) are not in the report" in captured.err
     assert "missing: H-P-AMB/trial-3.npz (not run)" in captured.err
@@ -330,7 +330,7 @@ def test_an_interrupted_run_is_reported_as_incomplete_at_the_top(tmp_path, capsy
     for seed in (2, 3):
         small_trial(run, seed)
     _manifest(run, done=(0, 1, 2, 3), pending=(), finished=True)
-    assert cli.main(["analyze", str(run)]) == 0
+    assert cli.main(["analyze", str(run), "--no-figures"]) == 0
     assert "Incomplete" not in (run / "report.md").read_text()
 
 
@@ -372,7 +372,7 @@ def test_fig5_beside_the_authors_exact_quartiles_says_where_ours_differ():
 
 
 def test_the_report_puts_fig5_and_the_dmp_set_beside_the_authors(suite, tmp_path):
-    report = analyze(suite, out=tmp_path)
+    report = analyze(suite, out=tmp_path, figures=False)
     text = (tmp_path / "report.md").read_text()
     assert "TODO" not in text
     assert "(DMP set `forestier2017`)" in text and report["dmp"] == "forestier2017"
@@ -385,3 +385,23 @@ def test_the_report_puts_fig5_and_the_dmp_set_beside_the_authors(suite, tmp_path
     section = text.split("## Fig. 5's comparisons")[1].split("\n## ")[0]
     rows = [line for line in section.splitlines() if line.startswith("| object |")]
     assert rows and all(line.rstrip(" |").endswith(("yes", "**no**", "-")) for line in rows)
+
+
+def test_no_figures_writes_the_tables_and_keeps_the_earlier_figures_its_own(suite, tmp_path, capsys):
+    """--no-figures: report.md and report.json as with figures, but for the figures'
+    section and a note; the figure files an earlier report drew stay untouched and still
+    its own, so the next report with figures replaces them without --overwrite."""
+    out = tmp_path / "out"
+    full = analyze(suite, out)
+    pngs = {p.name: p.stat().st_mtime_ns for p in out.glob("*.png")}
+    assert len(pngs) >= 6
+    assert cli.main(["analyze", str(suite), "--out", str(out), "--no-figures"]) == 0
+    bare = json.loads((out / "report.json").read_text())
+    assert bare["figures"] == {} and set(bare["figures_not_redrawn"]) >= set(pngs)
+    assert {k: v for k, v in bare.items() if k not in ("figures", "figures_not_redrawn", "notes")} == \
+        {k: v for k, v in json.loads(json.dumps(full)).items() if k not in ("figures", "notes")}
+    md = (out / "report.md").read_text()
+    assert "## Figures" not in md and "Figures not drawn (--no-figures)" in md
+    assert {p.name: p.stat().st_mtime_ns for p in out.glob("*.png")} == pngs
+    assert cli.main(["analyze", str(suite), "--out", str(out)]) == 0           # no --overwrite needed
+    assert "## Figures" in (out / "report.md").read_text()

@@ -88,7 +88,7 @@ def test_several_folders_are_read_as_their_union_and_a_trial_twice_is_refused(se
     assert rows[("H-P-AMB", "world=planar_tools_kinematic_explauto2016")]["trials"] == 2
     main = tmp_path / "main"
     write(main, "H-P-AMB", "H-P-AMB", seeds=(0, 1))
-    report = analyze(main, tmp_path / "out", sensitivity=[sens, other])
+    report = analyze(main, tmp_path / "out", sensitivity=[sens, other], figures=False)
     assert report["sensitivity"]["source"] == [str(sens), str(other)]
     assert f"trials from `{sens}`, `{other}`" in (tmp_path / "out" / "report.md").read_text()
     with pytest.raises(ValueError, match="the same trial as"):

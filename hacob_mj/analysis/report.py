@@ -11,7 +11,7 @@ import numpy as np
 
 from ..fileio import check_folder, check_replaceable, read_json_dict, write_atomic, write_json_atomic
 from ..reference.authors import load_reference
-from . import figures, findings, published, waves
+from . import figures as figure_files, findings, published, waves
 from .behaviour import CATEGORIES
 from .calibration import expected_bias, load_bias
 from .published import PAPER_ITERATIONS, PAPER_ORDER, PUBLISHED_TRIALS, TABLE1
@@ -25,7 +25,7 @@ ABRUPT = "abrupt_changes"
 CI_LEVEL = 0.95
 # every file a report may write; an existing one is replaced only where an earlier report
 # there lists it as its own (``owned``), or with --overwrite
-REPORT_FILES = (REPORT_MD, REPORT_JSON, *figures.FIGURE_FILES)
+REPORT_FILES = (REPORT_MD, REPORT_JSON, *figure_files.FIGURE_FILES)
 
 
 def order(names) -> list[str]:
@@ -159,7 +159,9 @@ def owned(out: Path) -> set[str]:
     if old is None or not {"conditions", "world", "waves_rule"} <= set(old):
         return set()
     made = old.get("figures") if isinstance(old.get("figures"), dict) else {}
-    return {REPORT_MD, REPORT_JSON, *(f for fs in made.values() if isinstance(fs, list) for f in fs)}
+    kept = old.get("figures_not_redrawn") if isinstance(old.get("figures_not_redrawn"), list) else []
+    return {REPORT_MD, REPORT_JSON, *(f for fs in made.values() if isinstance(fs, list) for f in fs),
+            *(f for f in kept if isinstance(f, str))}
 
 
 def planned_missing(run_dir: Path, read: list[TrialSummary]) -> list[dict]:
@@ -197,12 +199,13 @@ def planned_missing(run_dir: Path, read: list[TrialSummary]) -> list[dict]:
 
 def analyze(run_dir: str | os.PathLike, out: str | os.PathLike | None = None,
             skip_bad: bool = False, files: list | None = None,
-            sensitivity=None, overwrite: bool = False) -> dict:
+            sensitivity=None, overwrite: bool = False, figures: bool = True) -> dict:
     """Analyse every trial under ``run_dir`` (recursively: trial files, or their summaries
     where the trial files are absent), or only ``files`` (a suite's planned trials), and
     write report.json, report.md and the figures into ``out`` (default ``run_dir``).
     ``sensitivity``: a folder of the sensitivity suites' trials, or a list of folders (their
-    union), for their table and figure. Returns the report.
+    union), for their table and figure. ``figures`` False writes the tables without drawing
+    a figure (most of the time a report takes). Returns the report.
 
     Trials of different lengths or worlds are refused (ValueError naming them); so are
     unreadable or incomplete files, unless ``skip_bad``, which lists them in the report.
@@ -213,7 +216,8 @@ def analyze(run_dir: str | os.PathLike, out: str | os.PathLike | None = None,
     run_dir = Path(run_dir)
     target = Path(out) if out is not None else run_dir
     check_folder(target, "the report's folder")
-    check_replaceable(target, REPORT_FILES, owned(target), "the report's folder", overwrite)
+    earlier = owned(target)
+    check_replaceable(target, REPORT_FILES, earlier, "the report's folder", overwrite)
     files = find_inputs(run_dir) if files is None else [Path(f) for f in files]
     if not files:
         raise ValueError(f"no trial files ({TRIAL_GLOB}) or summaries under {run_dir}")
@@ -229,14 +233,20 @@ def analyze(run_dir: str | os.PathLike, out: str | os.PathLike | None = None,
     report["skipped"] = skipped
     out = target
     out.mkdir(parents=True, exist_ok=True)
-    made, notes = figures.make_all(summaries, report, out)
+    if figures:
+        made, notes = figure_files.make_all(summaries, report, out)
+    else:
+        made, notes = {}, ["Figures not drawn (--no-figures); any figure files in this folder are an earlier "
+                           "report's."]
+        # still an earlier report's own: the next report with figures replaces them freely
+        report["figures_not_redrawn"] = sorted(f for f in earlier - {REPORT_MD, REPORT_JSON} if (out / f).exists())
     if sens_trials is not None:
-        from .sensitivity import figure as sensitivity_figure, table as sensitivity_table
+        from .sensitivity import figure as sensitivity_figure, folders_of, table as sensitivity_table
         report["sensitivity"] = sensitivity_table(sens_trials, baseline_world=report["world"])
-        from .sensitivity import folders_of
         sources = [str(f) for f in folders_of(sensitivity)]
         report["sensitivity"]["source"] = sources[0] if len(sources) == 1 else sources
-        made["sensitivity"] = sensitivity_figure(report["sensitivity"], out)
+        if figures:
+            made["sensitivity"] = sensitivity_figure(report["sensitivity"], out)
     if report["iterations"] < PAPER_ITERATIONS:
         notes.insert(0, f"Trials of {report['iterations']} iterations, the paper's of {PAPER_ITERATIONS}: the "
                         "overlapping-waves criteria and abrupt changes describe a whole development and are "

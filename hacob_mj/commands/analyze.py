@@ -27,6 +27,8 @@ def add_parser(sub) -> None:
     p.add_argument("--sensitivity", metavar="DIR", nargs="+",
                    help="the sensitivity suites' trials or summaries (tasks/sensitivity*.toml), one folder or "
                         "several (their union): adds their table and figure")
+    p.add_argument("--no-figures", action="store_true",
+                   help="write report.md and report.json without drawing the figures (most of a report's time)")
     p.set_defaults(func=main)
 
 
@@ -39,7 +41,7 @@ def main(args) -> int:
     if args.out and Path(args.out).exists() and not Path(args.out).is_dir():
         raise ValueError(f"--out {args.out} is a file; the report goes into a folder")
     report = analyze(args.run_dir, args.out, skip_bad=args.skip_bad, sensitivity=args.sensitivity,
-                     overwrite=args.overwrite)
+                     overwrite=args.overwrite, figures=not args.no_figures)
     out = Path(args.out or args.run_dir)
     width = max(14, *(len(name) for name in report["conditions"]))
     print(f"{'row':<{width}} {'trials':>6} {'waves':>6} {'abrupt':>7}  late hand/stick/object %")
