@@ -85,12 +85,17 @@ def test_several_folders_are_read_as_their_union_and_a_trial_twice_is_refused(se
     trials = load([sens, other])
     assert len(trials) == len(load(sens)) + 2
     rows = {(r["condition"], r["variant"]): r for r in table(trials, KIN)["rows"]}
-    assert rows[("H-P-AMB", "world=planar_tools_kinematic_explauto2016")]["trials"] == 2
+    assert rows[("H-P-AMB", "dmp=explauto2016")]["trials"] == 2         # the report's world, another DMP set
     main = tmp_path / "main"
     write(main, "H-P-AMB", "H-P-AMB", seeds=(0, 1))
     report = analyze(main, tmp_path / "out", sensitivity=[sens, other], figures=False)
     assert report["sensitivity"]["source"] == [str(sens), str(other)]
-    assert f"trials from `{sens}`, `{other}`" in (tmp_path / "out" / "report.md").read_text()
+    md = (tmp_path / "out" / "report.md").read_text()
+    assert f"trials from `{sens}`, `{other}`" in md
+    # the DMP dimension side by side: the baseline's set first (3 trials, all meet the
+    # criteria), then explauto2016's (2 trials, all meet them: waves codes)
+    assert "Per set: `forestier2017` (the baseline's), `explauto2016`." in md
+    assert "| H-P-AMB | 3 / 2 | 100 / 100 |" in md and "| F-RGB |" not in md.split("**The DMP set.**")[1]
     with pytest.raises(ValueError, match="the same trial as"):
         load([sens, sens / "H-P-AMB"])
     with pytest.raises(FileNotFoundError, match="nothing does not exist"):
@@ -98,3 +103,15 @@ def test_several_folders_are_read_as_their_union_and_a_trial_twice_is_refused(se
     (tmp_path / "empty").mkdir()
     with pytest.raises(ValueError, match="no trial files or summaries under the sensitivity folder .*empty"):
         load([sens, tmp_path / "empty"])
+
+
+def test_a_dmp_variant_is_the_same_world_under_another_dmp_set():
+    from hacob_mj.analysis.sensitivity import _base_world
+    assert _base_world("planar_tools_kinematic") == ("planar_tools_kinematic", "forestier2017")
+    assert _base_world("planar_tools_kinematic_pydmps2014") == ("planar_tools_kinematic", "pydmps2014")
+    assert _base_world("planar_tools_kinematic_unclipped_explauto2016") == \
+        ("planar_tools_kinematic_unclipped", "explauto2016")
+    from hacob_mj.envs.registry import dmp_world_name
+    for name in ("planar_tools", "arm3d_tools", "planar_tools_kinematic_unclipped"):
+        for dmp in ("forestier2017", "pydmps2014", "explauto2016"):
+            assert _base_world(dmp_world_name(name, dmp)) == (name, dmp)

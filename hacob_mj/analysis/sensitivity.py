@@ -6,8 +6,10 @@ one figure for the kinematic study's report.
 
 A trial's variant is read from the trial itself, not from its label: its configuration
 against that of the paper condition it is closest to (fewest fields changed), and its
-world against the report's. ``F-RGB-all`` is thus F-RGB with ``flat_outputs=all``, and a
-trial of the unclipped world is its condition with ``world=planar_tools_kinematic_unclipped``.
+world against the report's. ``F-RGB-all`` is thus F-RGB with ``flat_outputs=all``, a
+trial of the unclipped world is its condition with ``world=planar_tools_kinematic_unclipped``,
+and one of the report's world driven by another DMP set is its condition with
+``dmp=explauto2016`` (the DMP dimension: ``dmp_rows`` puts the sets side by side).
 Each variant is compared with the baseline (same condition, no change) on the findings'
 measures: the waves count (Fisher exact test), abrupt changes and object cells
 (Mann-Whitney U).
@@ -51,6 +53,16 @@ def load(source, skip_bad: bool = False) -> list[TrialSummary]:
     return trials
 
 
+def _base_world(name: str) -> tuple[str, str]:
+    """(a world's name without its DMP set's suffix, the set): registry.dmp_world_name
+    backwards."""
+    from ..dmp import DEFAULT_DMP, DMP_SETS
+    for dmp in DMP_SETS:
+        if dmp != DEFAULT_DMP and name.endswith(f"_{dmp}"):
+            return name[:-len(dmp) - 1], dmp
+    return name, DEFAULT_DMP
+
+
 def variant(t: TrialSummary, baseline_world: str) -> tuple[str, str]:
     """(the paper condition the trial varies, what it changes: 'baseline' or 'key=value, ..')."""
     config = {k: v for k, v in t.config.items() if k != "name"}
@@ -63,7 +75,8 @@ def variant(t: TrialSummary, baseline_world: str) -> tuple[str, str]:
         min(PAPER_ORDER, key=lambda c: (len(changed(c)), PAPER_ORDER.index(c)))
     parts = [f"{k}={v}" for k, v in sorted(changed(ref).items())]
     if t.env != baseline_world:
-        parts.insert(0, f"world={t.env}")
+        (base, dmp), (ours, our_dmp) = _base_world(t.env), _base_world(baseline_world)
+        parts.insert(0, f"dmp={dmp}" if base == ours and dmp != our_dmp else f"world={t.env}")
     return ref, ", ".join(parts) or BASELINE
 
 
@@ -100,7 +113,23 @@ def table(trials: list[TrialSummary], baseline_world: str) -> dict:
                     "object_ratio": float(r["object_median"] / np.median(b["object"])) if np.median(b["object"]) else None}
             rows.append(r)
     first = trials[0]
-    return {"baseline_world": baseline_world, "iterations": first.iterations, "variants": variants, "rows": rows}
+    return {"baseline_world": baseline_world, "baseline_dmp": _base_world(baseline_world)[1],
+            "iterations": first.iterations, "variants": variants, "rows": rows}
+
+
+def dmp_rows(sens: dict) -> tuple[list[str], list[dict]]:
+    """The DMP dimension: the DMP sets present (the baseline's first) and, per condition
+    with more than one, each set's row (the baseline, or the variant ``dmp=<set>``)."""
+    base = sens.get("baseline_dmp")
+    sets = [base] + sorted({r["variant"][4:] for r in sens["rows"] if r["variant"].startswith("dmp=")
+                            and "," not in r["variant"]})
+    out = []
+    for cond in PAPER_ORDER:
+        got = {r["variant"]: r for r in sens["rows"] if r["condition"] == cond}
+        per = {d: got.get(BASELINE if d == base else f"dmp={d}") for d in sets}
+        if sum(r is not None for r in per.values()) > 1:
+            out.append({"condition": cond, "sets": per})
+    return sets, out
 
 
 def markdown(sens: dict) -> list[str]:
@@ -123,6 +152,24 @@ def markdown(sens: dict) -> list[str]:
             f"[{r['waves_valid_ci'][0]:.0f}, {r['waves_valid_ci'][1]:.0f}] | {format_p(vs['waves_fisher_p']) if vs else '-'} "
             f"| {r['abrupt_median']:g} | {format_p(vs['abrupt_p']) if vs else '-'} | {r['object_median']:g} | {ratio} "
             f"| {format_p(vs['object_p']) if vs else '-'} | {r['late_object_pct']:.1f} |")
+    sets, dmp = dmp_rows(sens)
+    if dmp:
+        def cell(r, key, fmt):
+            return "-" if r is None else fmt(r[key])
+        lines += ["", "**The DMP set.** The rows above with the baseline and `dmp=...`, side by side: how much each "
+                  "finding depends on the DMP set (docs/model.md#motor-commands). Per set: " + ", ".join(
+                      f"`{d}`" + (" (the baseline's)" if k == 0 else "") for k, d in enumerate(sets)) + ".", "",
+                  "| condition | trials | criteria met % | abrupt (median) | object cells (median) | late object % |",
+                  "| --- | --- | --- | --- | --- | --- |"]
+        for row in dmp:
+            rs = [row["sets"][d] for d in sets]
+            lines.append("| " + " | ".join([
+                row["condition"],
+                " / ".join(cell(r, "trials", str) for r in rs),
+                " / ".join(cell(r, "waves_valid_pct", lambda v: f"{v:.0f}") for r in rs),
+                " / ".join(cell(r, "abrupt_median", lambda v: f"{v:g}") for r in rs),
+                " / ".join(cell(r, "object_median", lambda v: f"{v:g}") for r in rs),
+                " / ".join(cell(r, "late_object_pct", lambda v: f"{v:.1f}") for r in rs)]) + " |")
     lines += ["", "![sensitivity](sensitivity.png)"]
     return lines
 
