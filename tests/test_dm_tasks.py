@@ -39,7 +39,8 @@ def world_env(request):
 
 
 def test_registry():
-    assert envs.dm_env_names() == sorted(WORLDS)
+    # the contact world's task: tests/test_contact_task.py
+    assert envs.dm_env_names() == sorted(WORLDS + ("planar_tools_contact",))
     assert set(envs.dm_env_names()) <= set(envs.names())
     with pytest.raises(KeyError, match="planar_tools_kinematic.*planar_tools"):
         envs.dm_env("planar_tools_kinematic")

@@ -22,6 +22,7 @@ STEPS = {"planar_tools": "hacob_mj/PlanarToolsSteps-v0", "arm3d_tools": "hacob_m
 
 def test_registered_ids():
     assert IDS == ["hacob_mj/PlanarTools-v0", "hacob_mj/PlanarToolsSteps-v0",
+                   "hacob_mj/PlanarToolsContact-v0", "hacob_mj/PlanarToolsContactSteps-v0",
                    "hacob_mj/Arm3DTools-v0", "hacob_mj/Arm3DToolsSteps-v0"]
     for env_id in IDS:
         assert env_id in gym.registry
@@ -200,8 +201,9 @@ def test_list_shows_the_rl_environments(capsys):
     assert "dm_control tasks" in out and "Gymnasium environments" in out
     for name in [*IDS, "hacob_mj.envs.dm_env"]:
         assert name in out
-    for world in envs.dm_env_names():
-        assert any(line.split()[:1] == [world] for line in out.split("dm_control tasks")[1].splitlines()[1:3])
+    names = envs.dm_env_names()
+    listed = out.split("dm_control tasks")[1].splitlines()[1:1 + len(names)]
+    assert [line.split()[0] for line in listed] == names
 
 
 def test_core_package_needs_no_gymnasium():

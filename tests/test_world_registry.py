@@ -249,9 +249,9 @@ def test_the_shipped_entries():
     assert envs.tagged("contact") == sorted(envs.dmp_world_name("planar_tools_contact", d) for d in DMP_SETS)
     assert set(envs.tagged("kinematic")) | set(envs.tagged("mujoco")) == set(envs._BUILTIN)
     assert set(envs.tagged("magnets")).isdisjoint(envs.tagged("contact"))
-    assert envs.entry("planar_tools_contact").dm_task is None           # its episode settles past 50 steps
-    assert envs.dm_env_names()[:2] == ["arm3d_tools", "planar_tools"]
-    assert list(hacob_mj.gym.ENVIRONMENTS)[:4] == [g.id for e in envs.BUILTIN for g in e.gym]
+    assert envs.entry("planar_tools_contact").dm_task.endswith("planar_contact:make_environment")
+    assert envs.dm_env_names()[:3] == ["arm3d_tools", "planar_tools", "planar_tools_contact"]
+    assert list(hacob_mj.gym.ENVIRONMENTS)[:6] == [g.id for e in envs.BUILTIN for g in e.gym]
     for e in envs.BUILTIN:
         assert e.mjcf is None or e.model_file().is_file()
     with pytest.raises(ValueError, match="unknown tag 'mujuco'; tags: planar"):

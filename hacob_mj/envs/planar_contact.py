@@ -42,7 +42,7 @@ from ..dmp import DEFAULT_DMP, N_STEPS
 from ..paths import model_path
 from . import deadbeat
 from .ball_clearance import BallClearance
-from .mujoco_world import ramp_weights
+from .mujoco_world import ramp_weights, substeps_of
 from .planar_mujoco import MujocoPlanarWorld, PlanarRules
 from .rule_config import RuleConfig
 from .spec import WorldSpec
@@ -276,6 +276,29 @@ def _nothing() -> None:
     pass
 
 
+def settle(model: mujoco.MjModel, data: mujoco.MjData, watch: np.ndarray, substeps) -> tuple[int, int, bool]:
+    """After the 50 control steps: step on, the commands held, until every dof in ``watch``
+    (the ball's and the sticks') moves slower than ``REST_SPEED`` or ``SETTLE_LIMIT``
+    control steps have passed (with no grasp nothing has moved: no step); then the
+    positions brought up to date. ``substeps``: the physics steps per control step, or a
+    function of the settling step's index that gives them (and may change the model's
+    settings first). Returns (control steps, physics steps, whether the limit was
+    reached). The episode runner and the dm_control task both settle here."""
+    steps = physics_steps = 0
+    reached = False
+    while np.abs(data.qvel[watch]).max() >= REST_SPEED:
+        if steps == SETTLE_LIMIT:
+            reached = True
+            break
+        n = substeps(steps) if callable(substeps) else substeps
+        mujoco.mj_step(model, data, n)
+        steps += 1
+        physics_steps += n
+    if steps:
+        mujoco.mj_kinematics(model, data)
+    return steps, physics_steps, reached
+
+
 class ContactRules(PlanarRules):
     """``PlanarRules`` that call ``before_grasp()`` as a grasp begins (before the stick is
     placed and welded): there the contact world's physics goes fine."""
@@ -457,21 +480,46 @@ class MujocoContactWorld(MujocoPlanarWorld):
 
     def _settle(self) -> None:
         """Step on, commands held, until every stick and ball dof is at rest or the limit
-        (with no grasp nothing has moved: no step); each step at the settings ``_choose``
-        gives."""
-        model, data, watch = self.model, self.data, self._watch
-        steps = substeps = 0
-        while np.abs(data.qvel[watch]).max() >= REST_SPEED:
-            if steps == SETTLE_LIMIT:
-                self.unsettled += 1
-                break
-            if steps and self.coarse_clear_of_ball:
-                mujoco.mj_kinematics(model, data)        # the clearance reads positions
-            self._choose(N_STEPS + steps)
-            mujoco.mj_step(model, data, self.physics.substeps)
-            steps += 1
-            substeps += self.physics.substeps
-        if steps:
-            mujoco.mj_kinematics(model, data)
-        self.settle_steps = steps
-        self.settle_substeps = substeps
+        (``settle``); each step at the settings ``_choose`` gives."""
+        def settings(k: int) -> int:
+            if k and self.coarse_clear_of_ball:
+                mujoco.mj_kinematics(self.model, self.data)      # the clearance reads positions
+            self._choose(N_STEPS + k)
+            return self.physics.substeps
+        self.settle_steps, self.settle_substeps, unsettled = settle(self.model, self.data, self._watch, settings)
+        self.unsettled += unsettled
+
+
+def make_environment(xml_path: str | Path | None = None, flat_observation: bool = False,
+                     spec: WorldSpec | None = None):
+    """The contact world as a ``dm_control.rl.control.Environment`` of 50 control steps:
+    ``planar_tools``' task on this MJCF, every step at the fine settings with the joint
+    targets ramped across its substeps, and after the last step the settling (``settle``)
+    before its observation, so that the last step's ``outcome`` is that of
+    ``MujocoContactWorld(coarse_until_grasp=False).execute(m)``, bit for bit, and the default
+    world's within the agreement docs/contact.md gives. The sticks and the ball are observed
+    anywhere a push can take them: the ball is out of reach once it is beyond the arm and a
+    stick, and leaves a stick at most ``BALL_SPEED_FACTOR`` x ``MAX_TIP_SPEED``, so it coasts
+    at most that x the slowest damping's time constant further (twice that for a stick it
+    hits)."""
+    from . import planar_spec as P
+    from .tool_task import ToolTask, tool_environment      # dm_control: for the task only
+    from .worlds.planar_tools import ACTUATOR_COMMANDS
+    path = Path(xml_path) if xml_path is not None else model_path(MODEL_FILE)
+    model = mujoco.MjModel.from_xml_path(str(path))
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    damped = model.dof_damping > 0
+    tau = float((dof_inertia(model, data)[damped] / model.dof_damping[damped]).max())
+    world = MujocoContactWorld
+    reach = sum(P.SEGMENTS) + max(stick[0] for stick in P.STICKS)
+
+    def settle_task(model, data, rules) -> None:
+        watch = np.concatenate([rules.ball_dofs, *rules.stick_dofs]).astype(int)
+        settle(model, data, watch, substeps_of(model))
+
+    task = ToolTask(spec if spec is not None else P.planar_spec("planar_tools_contact"), CONTACT_RULES,
+                    world.rules_class, ACTUATOR_COMMANDS, world.box_outcome, origin=(0.0, 0.0), reach=reach,
+                    ramp_all=True, settle=settle_task,
+                    free_travel=2.0 * BALL_SPEED_FACTOR * MAX_TIP_SPEED * tau)
+    return tool_environment(task, path, flat_observation)

@@ -40,7 +40,7 @@ from dm_env import specs
 
 from ..dmp import N_STEPS
 from .mujoco_rules import RuleConfig, ToolRules
-from .mujoco_world import actuator_map, joint_ramp, substeps_of
+from .mujoco_world import JointRamp, actuator_map, joint_ramp, substeps_of
 from .outcome_reader import BoxOutcome, OutcomeReader
 from .spec import WorldSpec
 
@@ -93,12 +93,20 @@ class ToolTask(control.Task):
     is within the arm's length of the shoulder, and a stick and the ball move only when
     held (a stick at the hand, the ball on a magnet) and rest within that range too. The
     origin's length is the world's dimension, 2 (planar) or 3, which also says how the
-    hand's orientation is observed (``hand_orientation``)."""
+    hand's orientation is observed (``hand_orientation``).
+
+    A world whose episode runner does more (the contact world) says so: ``ramp_all``
+    ramps every hinge's target across all the substeps of a control step (its episode
+    runner's fine rows; otherwise the MJCF's ``hacob_ramp_substeps``, if any);
+    ``settle(model, data, rules)`` runs after the last control step, before its
+    observation (the contact world steps on until the ball is at rest); ``free_travel``
+    is how much farther than ``reach`` the sticks and the ball may get (pushed)."""
 
     flat_observation: bool = False     # set by tool_environment, for observation_spec
 
     def __init__(self, spec: WorldSpec, rules: RuleConfig, rules_class: type[ToolRules],
-                 commands: dict[str, int], box_outcome: BoxOutcome, origin: tuple[float, ...], reach: float):
+                 commands: dict[str, int], box_outcome: BoxOutcome, origin: tuple[float, ...], reach: float,
+                 ramp_all: bool = False, settle=None, free_travel: float = 0.0):
         if spec.layout is None:
             raise ValueError(f"world {spec.name!r}: a task needs its spec's outcome layout")
         if len(origin) not in (2, 3):
@@ -110,6 +118,7 @@ class ToolTask(control.Task):
         self.sample_steps = tuple(spec.layout.sample_steps)
         self._box_outcome = box_outcome
         self.dims, self.origin, self.reach = len(origin), tuple(origin), float(reach)
+        self.ramp_all, self._settle, self.free_travel = bool(ramp_all), settle, float(free_travel)
         self._rules: ToolRules | None = None
 
     # ------------------------------------------------------------------ binding
@@ -132,8 +141,9 @@ class ToolTask(control.Task):
         self.joint_names = tuple(mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) for j in joints)
         self._qpos = np.array([model.jnt_qposadr[j] for j in joints])
         self._qvel = np.array([model.jnt_dofadr[j] for j in joints])
-        # the joint-target ramp, as MujocoToolWorld applies it (mujoco_world.JointRamp)
-        self._ramp = joint_ramp(model)
+        # the joint-target ramp, as the world's episode runner applies it (mujoco_world.JointRamp)
+        n = substeps_of(model)
+        self._ramp = JointRamp(model, n, n) if self.ramp_all else joint_ramp(model)
         if self._ramp is not None:
             self._ramp_prev = self._ramp.rest.copy()
         # the episode's outcome so far: its samples are written as they are reached
@@ -185,6 +195,8 @@ class ToolTask(control.Task):
         if k < len(self.sample_steps) and self.sample_steps[k] == self._t:
             self._reader.sample(k, self._outcome)
             self._reached += 1
+        if self._settle is not None and self._t == N_STEPS - 1:
+            self._settle(physics.model.ptr, physics.data.ptr, self._rules)
         self._t += 1
 
     def get_observation(self, physics):
@@ -219,6 +231,8 @@ class ToolTask(control.Task):
         d, n_joints = self.dims, len(self.joint_names)
         speed = 2.0 / physics.model.opt.timestep
         where = (np.asarray(self.origin) - 1.25 * self.reach, np.asarray(self.origin) + 1.25 * self.reach)
+        span = 1.25 * (self.reach + self.free_travel)
+        pushed = (np.asarray(self.origin) - span, np.asarray(self.origin) + span)
         boxes = self.spec.spaces["boxes"]
         bounds = collections.OrderedDict()
         bounds["joint_angles"] = (np.full(n_joints, -1.5), np.full(n_joints, 1.5))
@@ -228,8 +242,8 @@ class ToolTask(control.Task):
             bounds[name] = (-np.ones(size.shape), np.ones(size.shape))
         bounds["gripper"] = (-np.ones(1), np.ones(1))
         for i in range(len(rules.magnet_site)):
-            bounds[f"stick{i + 1}_magnet"] = where
-        bounds["ball"] = where
+            bounds[f"stick{i + 1}_magnet"] = pushed
+        bounds["ball"] = pushed
         bounds["box"] = (boxes.low[:1], boxes.high[:1])
         bounds["box_distance"] = (boxes.low[1:], boxes.high[1:])
         bounds["outcome"] = (self.spec.sensory_low, self.spec.sensory_high)

@@ -2,16 +2,16 @@
 pushing a damped ball and no magnets (docs/contact.md).
 
 The world is ``planar_contact.MujocoContactWorld`` (the planar world's arm, actuators and
-grasp on its own MJCF); its spec is the planar one. It has no dm_control task: its
-episode steps on after the 50 control steps until the ball is at rest, which a 50-step
-task does not.
+grasp on its own MJCF); its spec is the planar one. Its dm_control task,
+``planar_contact.make_environment``, runs every step fine and settles after the last one,
+as the world's episode runner does (docs/contact.md#the-dm_control-task-and-gymnasium).
 """
 from __future__ import annotations
 
 from dataclasses import replace
 
 from ..planar_spec import planar_spec
-from ..registry import WorldEntry
+from ..registry import GymEnv, WorldEntry
 from .planar_tools import PLANAR_RULES
 
 MODEL_FILE = "planar_tools_contact.xml"
@@ -26,4 +26,11 @@ ENTRY = WorldEntry(
     world="hacob_mj.envs.planar_contact:MujocoContactWorld",
     spec=planar_spec,
     mjcf=MODEL_FILE,
+    dm_task="hacob_mj.envs.planar_contact:make_environment",
+    dm_task_description="planar_tools' 4 commands per step, 50 steps, every step at the fine timestep, "
+                        "then settled; observes joints, hand, sticks, ball",
+    gym=(GymEnv("hacob_mj/PlanarToolsContact-v0", "episode",
+                "one episode per step: action = the 12 motor parameters, achieved goal = the outcome"),
+         GymEnv("hacob_mj/PlanarToolsContactSteps-v0", "steps",
+                "50 control steps of 4 commands (the last one settles), goal in an outcome space")),
 )
