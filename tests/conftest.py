@@ -49,31 +49,36 @@ def search_motor_sets(world: str) -> dict[str, np.ndarray]:
     return {"random": M[0], "stick": stick[0], "object": moved[0]}
 
 
+def checked_motor_sets(world: str, stored: dict) -> dict[str, np.ndarray]:
+    """``stored[world]`` (tests/data/motor_sets.json's entry) as arrays, once its "stick" and
+    "object" vectors are checked to still grasp a stick and move the ball in the world
+    itself; AssertionError saying how to remake the file otherwise (a world's physics or DMP
+    changed)."""
+    from hacob_mj import envs
+    from hacob_mj.analysis.behaviour import CATEGORIES, OBJECT, STICK, behaviour
+
+    sets = {k: np.array(v) for k, v in stored[world].items()}
+    w = envs.load(world)
+    got = [int(b) for b in behaviour(w.execute_batch(np.array([sets["stick"], sets["object"]])), w.spec.behaviour)]
+    if got != [STICK, OBJECT] or any(len(v) != w.motor_dim for v in sets.values()):
+        raise AssertionError(f"{MOTOR_SETS.name}: the stored motor vectors of {world} no longer grasp a stick "
+                             f"and move the ball there (they are {[CATEGORIES[g] for g in got]}): remake the "
+                             "file with `.venv/bin/python tests/conftest.py`")
+    return sets
+
+
 @pytest.fixture(scope="session")
 def motor_sets():
     """``motor_sets(world)``: a random m, one that grasps a stick and one that moves the
     ball (``search_motor_sets``), read from tests/data/motor_sets.json (the 3-D search
-    alone costs about 25 s per test process) and checked once per session: each must still
-    be what it is named in the world itself, or the file is stale (a world's physics or
-    DMP changed) and the fixture says how to remake it."""
-    from hacob_mj import envs
-    from hacob_mj.analysis.behaviour import HAND, OBJECT, STICK, behaviour
-
+    alone costs about 25 s per test process) and checked once per session
+    (``checked_motor_sets``)."""
     stored = json.loads(MOTOR_SETS.read_text())
     found = {}
-    want = {"stick": STICK, "object": OBJECT}
 
     def get(world: str) -> dict[str, np.ndarray]:
         if world not in found:
-            sets = {k: np.array(v) for k, v in stored[world].items()}
-            w = envs.load(world)
-            got = behaviour(w.execute_batch(np.array([sets["stick"], sets["object"]])), w.spec.behaviour)
-            if list(got) != [want["stick"], want["object"]] or not len(sets["random"]) == w.motor_dim:
-                raise AssertionError(f"{MOTOR_SETS}: the stored motor vectors of {world} no longer grasp a stick "
-                                     f"and move the ball there (behaviours {list(got)}, expected "
-                                     f"{[STICK, OBJECT]}; {HAND} is 'hand'): remake it with "
-                                     "`.venv/bin/python tests/conftest.py`")
-            found[world] = sets
+            found[world] = checked_motor_sets(world, stored)
         return found[world]
     return get
 

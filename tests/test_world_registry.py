@@ -278,3 +278,18 @@ def test_listing_the_worlds_and_reading_specs_loads_no_simulator():
     """)
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
+
+
+def test_stored_motor_sets_that_no_longer_grasp_are_refused_with_the_remedy():
+    """The tests' stored grasping and ball-moving vectors are checked in the world itself:
+    swapped (or stale after a physics change), they are refused, naming the command that
+    remakes them."""
+    import json
+
+    from conftest import MOTOR_SETS, checked_motor_sets
+    stored = json.loads(MOTOR_SETS.read_text())
+    sets = checked_motor_sets("planar_tools", stored)
+    assert set(sets) == {"random", "stick", "object"}
+    swapped = {"planar_tools": {**stored["planar_tools"], "stick": stored["planar_tools"]["random"]}}
+    with pytest.raises(AssertionError, match=r"no longer grasp a stick.*\['hand', 'object'\].*tests/conftest.py"):
+        checked_motor_sets("planar_tools", swapped)
