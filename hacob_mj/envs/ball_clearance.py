@@ -81,7 +81,6 @@ class BallClearance:
         self.handle, self.magnet = list(rules.handle_site), list(rules.magnet_site)
         self.rho, self.reach, self.extent = [], [], []
         ball_geoms = [g for g in range(model.ngeom) if int(model.geom_bodyid[g]) == rules.ball_body]
-        self.ball_geoms = np.array(ball_geoms)
         ball_c = data.xpos[rules.ball_body][:2]
         ball_r = max(float(np.linalg.norm(data.geom_xpos[g][:2] - ball_c)) + float(model.geom_rbound[g])
                      + float(model.geom_margin[g]) for g in ball_geoms)
@@ -90,7 +89,7 @@ class BallClearance:
             a, b = data.site_xpos[self.handle[i]][:2].copy(), data.site_xpos[self.magnet[i]][:2].copy()
             geoms = [g for g in range(model.ngeom) if int(model.geom_bodyid[g]) == body]
             radius = max(_geom_reach(model, data, g, a, b) for g in geoms)
-            extent = max(float(np.linalg.norm(b - a)), 0.0) + radius       # farthest point from the handle
+            extent = float(np.linalg.norm(b - a)) + radius       # the farthest point from the handle
             self.rho.append(to_gripper + extent)
             self.extent.append(extent)
             self.reach.append(radius + ball_r + MARGIN)
