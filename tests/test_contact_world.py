@@ -151,7 +151,7 @@ def test_joint_targets_ramp_across_the_substeps_and_end_on_the_command(world, fi
     rows = (w_._coarse_rows if coarse else w_._commands_by_step).copy()
     assert rows.shape[1] == (3 if coarse else 68)
     assert rows[:, -1].tobytes() == ctrl.tobytes()               # each step ends on its command
-    joints, n = w_._ramped, rows.shape[1]
+    joints, n = w_._fine_ramp.actuators, rows.shape[1]
     start = np.concatenate([np.zeros((1, len(joints))), ctrl[:-1, joints]])      # from the rest angles
     w = (np.arange(n) + 1.0) / n
     np.testing.assert_allclose(rows[:, :, joints], start[:, None] + w[None, :, None] * (ctrl[:, None, joints]
@@ -240,8 +240,8 @@ def contact_steps(world, M):
         held = [i for i, x in enumerate(rules.held) if x]
         coarse = world.physics is world.coarse
         if coarse and held:
-            traj, act = world._ctrl_traj, world._ramped
-            prev = traj[t - 1, act] if t else world._ramp_start
+            traj, act = world._ctrl_traj, world._fine_ramp.actuators
+            prev = traj[t - 1, act] if t else world._fine_ramp.rest
             q = data.qpos[cl.qpos_adr].copy()
             span = np.maximum(np.abs(math.pi * prev - q), np.abs(math.pi * traj[t, act] - q))
             start = {i: (data.site_xpos[rules.handle_site[i]][:2].copy(),

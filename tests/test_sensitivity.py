@@ -106,12 +106,12 @@ def test_several_folders_are_read_as_their_union_and_a_trial_twice_is_refused(se
 
 
 def test_a_dmp_variant_is_the_same_world_under_another_dmp_set():
-    from hacob_mj.analysis.sensitivity import _base_world
-    assert _base_world("planar_tools_kinematic") == ("planar_tools_kinematic", "forestier2017")
-    assert _base_world("planar_tools_kinematic_pydmps2014") == ("planar_tools_kinematic", "pydmps2014")
-    assert _base_world("planar_tools_kinematic_unclipped_explauto2016") == \
+    from hacob_mj.envs import split_dmp_world_name
+    assert split_dmp_world_name("planar_tools_kinematic") == ("planar_tools_kinematic", "forestier2017")
+    assert split_dmp_world_name("planar_tools_kinematic_pydmps2014") == ("planar_tools_kinematic", "pydmps2014")
+    assert split_dmp_world_name("planar_tools_kinematic_unclipped_explauto2016") == \
         ("planar_tools_kinematic_unclipped", "explauto2016")
     from hacob_mj.envs.registry import dmp_world_name
     for name in ("planar_tools", "arm3d_tools", "planar_tools_kinematic_unclipped"):
         for dmp in ("forestier2017", "pydmps2014", "explauto2016"):
-            assert _base_world(dmp_world_name(name, dmp)) == (name, dmp)
+            assert split_dmp_world_name(dmp_world_name(name, dmp)) == (name, dmp)

@@ -26,6 +26,7 @@ from .published import PAPER_ORDER
 from .stats import binomial_ci, fisher, format_p, mann_whitney
 from ..run_folder import find_inputs
 from .trial_measures import TrialSummary, load_summaries
+from ..envs.registry import split_dmp_world_name
 
 BASELINE = "baseline"
 
@@ -53,16 +54,6 @@ def load(source, skip_bad: bool = False) -> list[TrialSummary]:
     return trials
 
 
-def _base_world(name: str) -> tuple[str, str]:
-    """(a world's name without its DMP set's suffix, the set): registry.dmp_world_name
-    backwards."""
-    from ..dmp import DEFAULT_DMP, DMP_SETS
-    for dmp in DMP_SETS:
-        if dmp != DEFAULT_DMP and name.endswith(f"_{dmp}"):
-            return name[:-len(dmp) - 1], dmp
-    return name, DEFAULT_DMP
-
-
 def variant(t: TrialSummary, baseline_world: str) -> tuple[str, str]:
     """(the paper condition the trial varies, what it changes: 'baseline' or 'key=value, ..')."""
     config = {k: v for k, v in t.config.items() if k != "name"}
@@ -75,7 +66,7 @@ def variant(t: TrialSummary, baseline_world: str) -> tuple[str, str]:
         min(PAPER_ORDER, key=lambda c: (len(changed(c)), PAPER_ORDER.index(c)))
     parts = [f"{k}={v}" for k, v in sorted(changed(ref).items())]
     if t.env != baseline_world:
-        (base, dmp), (ours, our_dmp) = _base_world(t.env), _base_world(baseline_world)
+        (base, dmp), (ours, our_dmp) = split_dmp_world_name(t.env), split_dmp_world_name(baseline_world)
         parts.insert(0, f"dmp={dmp}" if base == ours and dmp != our_dmp else f"world={t.env}")
     return ref, ", ".join(parts) or BASELINE
 
@@ -113,7 +104,7 @@ def table(trials: list[TrialSummary], baseline_world: str) -> dict:
                     "object_ratio": float(r["object_median"] / np.median(b["object"])) if np.median(b["object"]) else None}
             rows.append(r)
     first = trials[0]
-    return {"baseline_world": baseline_world, "baseline_dmp": _base_world(baseline_world)[1],
+    return {"baseline_world": baseline_world, "baseline_dmp": split_dmp_world_name(baseline_world)[1],
             "iterations": first.iterations, "variants": variants, "rows": rows}
 
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 from .base import World
 from .registry import (GYM_KINDS, TAGS, GymEnv, WorldEntry, add, add_builtins, describe, describe_dm_envs,
                        dm_env, dm_env_names, dmp_world_name, entries, entry, load, names, on_add, portable,
-                       register, spec, tagged, tags)
+                       register, spec, split_dmp_world_name, tagged, tags)
 from .spec import WorldSpec
 from .worlds import arm3d_tools, planar_tools, planar_tools_contact, planar_tools_kinematic
 
@@ -25,4 +25,4 @@ _BUILTIN = add_builtins(BUILTIN)      # every name they registered: every proces
 
 __all__ = ["BUILTIN", "GYM_KINDS", "TAGS", "GymEnv", "World", "WorldEntry", "WorldSpec", "add", "describe",
            "describe_dm_envs", "dm_env", "dm_env_names", "dmp_world_name", "entries", "entry", "load", "names",
-           "on_add", "portable", "register", "spec", "tagged", "tags"]
+           "on_add", "portable", "register", "spec", "split_dmp_world_name", "tagged", "tags"]

@@ -181,8 +181,8 @@ class MujocoToolWorld(World):
         # steps' commands
         self.ramp_substeps = ramp_substeps_of(self.model)
         self._ramp = joint_ramp(self.model)
-        if self._ramp is not None:
-            self._ramp_prev = np.empty((N_STEPS, len(self._ramp.actuators)))
+        hinges = np.flatnonzero(self.model.jnt_type[self.model.actuator_trnid[:, 0]] == mujoco.mjtJoint.mjJNT_HINGE)
+        self._ramp_prev = np.empty((N_STEPS, len(hinges)))        # the steps' previous commands
         self.n_dmps = int(max(commands.values())) + 1
         check_bounds(spec.motor_low, spec.motor_high, spec.name)
         self.dmp = dmp_set(spec.dmp or DEFAULT_DMP)
@@ -319,15 +319,23 @@ class MujocoToolWorld(World):
         (50, substeps, nu) from the control steps' ``ctrl_traj`` (50, nu): the step's
         command at every substep; with a ramp, each hinge's (1 - w) c[t-1] + w c[t] at
         substep weight w (``ramp_weights``; c[-1]: the rest angles)."""
-        rows = self._commands_by_step
-        rows[:] = ctrl_traj[:, None, :]
-        if self._ramp is not None:
-            act = self._ramp.actuators
-            cur = ctrl_traj[:, act]
-            prev = self._ramp_prev
-            prev[0] = self._ramp.rest
-            prev[1:] = cur[:-1]
-            rows[:, :, act] = self._ramp.rows(prev, cur)
+        if self._ramp is None:
+            self._commands_by_step[:] = ctrl_traj[:, None, :]
+        else:
+            self._ramp_into(self._commands_by_step, ctrl_traj, self._ramp)
+
+    def _ramp_into(self, rows: np.ndarray, ctrl_traj: np.ndarray, ramp: JointRamp, first: int = 0) -> None:
+        """rows[t] (substeps, nu) for control steps t >= ``first``: the step's command at
+        every substep, and for ``ramp``'s actuators their ramped targets (c[-1]: the rest
+        angles). The one ramp filling, for every row set a world keeps (the contact world's
+        fine, coarse and clear rows, each with its ``JointRamp``)."""
+        rows[first:] = ctrl_traj[first:, None, :]
+        act = ramp.actuators
+        cur = ctrl_traj[:, act]
+        prev = self._ramp_prev
+        prev[0] = ramp.rest
+        prev[1:] = cur[:-1]
+        rows[first:, :, act] = ramp.rows(prev[first:], cur[first:])
 
     def _control_step(self, t: int) -> None:
         """The physics of control step ``t`` from the current state, its command in

@@ -42,7 +42,7 @@ from ..dmp import DEFAULT_DMP, N_STEPS
 from ..paths import model_path
 from . import deadbeat
 from .ball_clearance import BallClearance
-from .mujoco_world import ramp_weights, substeps_of
+from .mujoco_world import JointRamp, substeps_of
 from .planar_mujoco import MujocoPlanarWorld, PlanarRules
 from .rule_config import RuleConfig
 from .spec import WorldSpec
@@ -351,17 +351,16 @@ class MujocoContactWorld(MujocoPlanarWorld):
         self.coarse_until_grasp = bool(coarse_until_grasp)
         self.coarse_clear_of_ball = self.coarse_until_grasp and bool(coarse_clear_of_ball)
         self.physics = self.fine                  # the settings the model holds now
-        # the ramped actuators, the arm's hinges (the fingers' command stays a step: its
-        # sign is the gripper state), and the command that holds each at its rest angle
-        # (a hinge servo's target is pi * command: deadbeat.check_servos)
-        joints = model.actuator_trnid[:, 0]
-        self._ramped = np.flatnonzero(model.jnt_type[joints] == mujoco.mjtJoint.mjJNT_HINGE)
-        joints = joints[self._ramped]
-        self._ramp_start = model.qpos0[model.jnt_qposadr[joints]] / math.pi
-        self._prev = np.empty((N_STEPS, len(self._ramped)))
+        # the joint-target ramps (mujoco_world.JointRamp: the arm's hinges; the fingers'
+        # command stays a step, its sign is the gripper state): across the fine substeps,
+        # across the coarse ones before the first grasp, and none in a clear step (the
+        # step's command from the first substep on, as planar_tools)
+        nc = self.coarse.substeps
+        self._fine_ramp = JointRamp(model, self.substeps, self.substeps)
+        self._coarse_ramp = JointRamp(model, nc, nc)
+        self._clear_ramp = JointRamp(model, 1, nc)
         # the coarse rows: the rollout's inputs (commands, then the welds' on/off) per
         # physics step; the fine ones are the base's (_inputs, _commands_by_step)
-        nc = self.coarse.substeps
         self._coarse_inputs = np.empty((1, N_STEPS * nc, self._inputs.shape[2]))
         self._coarse_rows = self._coarse_inputs[0, :, :model.nu]
         self._coarse_rows.shape = (N_STEPS, nc, model.nu)                    # (never a copy)
@@ -369,7 +368,8 @@ class MujocoContactWorld(MujocoPlanarWorld):
         self._ctrl_traj = None
         self._last_step = -1
         self.rules.before_grasp = self._to_fine
-        self.clearance = BallClearance(model, self.data, self.rules, self._ramped, REST_SPEED, CONTROL_STEP)
+        self.clearance = BallClearance(model, self.data, self.rules, self._fine_ramp.actuators, REST_SPEED,
+                                       CONTROL_STEP)
         self._grasped = False                 # this episode's first grasp has happened
         self._episode_number = 0              # the batch's, for the warnings' messages
         self._watch = np.concatenate([self.rules.ball_dofs, *self.rules.stick_dofs]).astype(int)
@@ -384,28 +384,14 @@ class MujocoContactWorld(MujocoPlanarWorld):
         self.physics = settings
         self._rows = self._coarse_rows if settings is self.coarse else self._commands_by_step
 
-    def _ramp_rows(self, rows: np.ndarray, ctrl_traj: np.ndarray, first: int, ramp: int | None = None) -> None:
-        """rows[t] for control steps t >= first: at substep j of n, joint command
-        (1 - w) c[t-1] + w c[t] with w = (j + 1) / ramp over the first ``ramp`` substeps
-        (default n), exactly 1 from there on (c[-1]: the rest angles); the gripper's c[t]."""
-        n = rows.shape[1]
-        w = ramp_weights(n if ramp is None else ramp, n)
-        rows[first:] = ctrl_traj[first:, None, :]
-        cur = ctrl_traj[:, self._ramped]
-        prev = self._prev
-        prev[0] = self._ramp_start
-        prev[1:] = cur[:-1]
-        w = w[None, :, None]
-        rows[first:, :, self._ramped] = (1.0 - w) * prev[first:, None, :] + w * cur[first:, None, :]
-
     def _fill_controls(self, ctrl_traj: np.ndarray) -> None:
         """The coarse rows of every step (where the episode starts); the fine ones follow at
         the first grasp (``_to_fine``), or now for an all-fine world."""
         self._ctrl_traj = ctrl_traj
         if self.coarse_until_grasp:
-            self._ramp_rows(self._coarse_rows, ctrl_traj, 0)
+            self._ramp_into(self._coarse_rows, ctrl_traj, self._coarse_ramp)
         else:
-            self._ramp_rows(self._commands_by_step, ctrl_traj, 0)
+            self._ramp_into(self._commands_by_step, ctrl_traj, self._fine_ramp)
 
     def _episode(self, ctrl_traj, out, episode, on_step=None) -> None:
         """The base's episode from the coarse settings (the fine ones for an all-fine world);
@@ -428,9 +414,9 @@ class MujocoContactWorld(MujocoPlanarWorld):
             return
         self._grasped = True
         self.grasp_step = self._last_step
-        self._ramp_rows(self._commands_by_step, self._ctrl_traj, self._last_step + 1)
+        self._ramp_into(self._commands_by_step, self._ctrl_traj, self._fine_ramp, self._last_step + 1)
         if self.coarse_clear_of_ball:       # a clear step: planar_tools' rows (no ramp)
-            self._ramp_rows(self._coarse_rows, self._ctrl_traj, self._last_step + 1, ramp=1)
+            self._ramp_into(self._coarse_rows, self._ctrl_traj, self._clear_ramp, self._last_step + 1)
         self._use(self.fine)
 
     def _choose(self, t: int) -> None:
@@ -438,9 +424,9 @@ class MujocoContactWorld(MujocoPlanarWorld):
         a settling step, the last commands held): coarse if it is clear of the ball."""
         if not (self._grasped and self.coarse_clear_of_ball):
             return
-        traj, act = self._ctrl_traj, self._ramped
+        traj, act = self._ctrl_traj, self._fine_ramp.actuators
         if t < N_STEPS:
-            prev = traj[t - 1, act] if t else self._ramp_start
+            prev = traj[t - 1, act] if t else self._fine_ramp.rest
             cmd = traj[t, act]
         else:
             prev = cmd = traj[-1, act]

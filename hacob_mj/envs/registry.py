@@ -221,6 +221,15 @@ def dmp_world_name(base: str, dmp: str) -> str:
     return base if dmp == DEFAULT_DMP else f"{base}_{dmp}"
 
 
+def split_dmp_world_name(name: str) -> tuple[str, str]:
+    """``dmp_world_name`` backwards: (the world's name without its DMP set's suffix, the
+    set); a name without a set's suffix is the default set's."""
+    for dmp in DMP_SETS:
+        if dmp != DEFAULT_DMP and name.endswith(f"_{dmp}"):
+            return name[:-len(dmp) - 1], dmp
+    return name, DEFAULT_DMP
+
+
 def _free(name: str, replacing: WorldEntry | None = None) -> None:
     """ValueError unless ``name`` is free (or ``replacing``'s)."""
     taken = _WORLDS.get(name)
