@@ -126,6 +126,19 @@ def test_the_curiosity_rules_import_no_learner():
     assert "hacob_mj.agent.strategies.registry" in loaded and loaded & learner == set(), loaded
 
 
+def test_a_trial_worker_imports_neither_scipy_stats_nor_matplotlib():
+    """A worker process imports what a trial and its summary need, nothing of the report:
+    scipy.stats alone took about a second of every worker's start."""
+    code = ("import sys, tempfile; from hacob_mj.experiment.worker import execute, DEFAULT_TRIAL; "
+            "from hacob_mj.experiment.plan import TrialTask; "
+            "r = execute(TrialTask('H-P-AMB', 'H-P-AMB', {}, 'planar_tools_kinematic', 0, 20, 20), "
+            "tempfile.mkdtemp(), DEFAULT_TRIAL); assert r['status'] == 'done', r; "
+            "print(sorted(m for m in ('scipy.stats', 'matplotlib') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                         cwd=PKG.parent).stdout
+    assert out.strip() == "[]"
+
+
 def reachable(graph: dict[str, set[str]], starts, without=()) -> set[str]:
     """Every module that ``starts`` import, directly or not, not passing through ``without``."""
     seen, todo = set(), list(starts)

@@ -5,7 +5,6 @@ import itertools
 import math
 
 import numpy as np
-from scipy.stats import mannwhitneyu
 
 STARS = ((1e-4, "****"), (1e-3, "***"), (1e-2, "**"), (5e-2, "*"))
 
@@ -30,6 +29,7 @@ def mann_whitney(a, b) -> tuple[float, float]:
     b = np.asarray(b, dtype=float)
     if a.size == 0 or b.size == 0:
         raise ValueError("mann_whitney: both samples need at least one value")
+    from scipy.stats import mannwhitneyu    # here, as below: scipy.stats costs a worker ~1 s to import
     u, p = mannwhitneyu(a, b, alternative="two-sided")
     p = float(p)
     return float(u), (1.0 if math.isnan(p) else p)
