@@ -120,6 +120,17 @@ def test_stars_and_mann_whitney():
         mann_whitney([], [1])
 
 
+def test_holm_adjusts_step_down_in_the_given_order():
+    from hacob_mj.analysis.stats import holm
+    # sorted 0.005, 0.01, 0.03, 0.04 times 4, 3, 2, 1 = 0.02, 0.03, 0.06, 0.04 -> monotone 0.06
+    assert holm([0.01, 0.04, 0.03, 0.005]) == pytest.approx([0.03, 0.06, 0.06, 0.02])
+    assert holm([0.5, 0.9]) == [1.0, 1.0] and holm([0.2]) == [0.2] and holm([]) == []
+    assert holm([0.01, 0.01]) == [0.02, 0.02]          # ties: the same adjusted p
+    for bad in ([float("nan")], [1.5], [[0.1]]):
+        with pytest.raises(ValueError, match="holm"):
+            holm(bad)
+
+
 def test_abrupt_change_of_exactly_ten_points_counts():
     # whole-percentage bins whose 10-bin mean rises by exactly 10: the convolution can give
     # 9.999..., which must still count (docs/model.md#abrupt-changes: steps of 10 points or more)

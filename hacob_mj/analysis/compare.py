@@ -5,7 +5,9 @@ it needs neither trial files nor summaries.
 
 Per condition in both: trials meeting the waves criteria (Fisher exact test between the
 studies), abrupt changes, every exploration measure and the late behaviours (Mann-Whitney
-U between the studies' trials), beside the paper's values.
+U between the studies' trials), beside the paper's values. Every p is also given after
+Holm's correction over all the tests of the comparison (``p_holm``), and the differences that
+survive it at 5 % are listed: with some sixty tests, a few raw p < 0.05 are expected by chance.
 """
 from __future__ import annotations
 
@@ -18,7 +20,11 @@ import numpy as np
 from ..fileio import check_folder, check_replaceable, read_json_dict, write_atomic, write_json_atomic
 from ..run_folder import REPORT_JSON
 from . import published
-from .stats import fisher, format_p, mann_whitney, stars
+from .stats import fisher, format_p, holm, mann_whitney, stars
+
+
+ALPHA = 0.05
+SHOWN = ("a_median", "b_median", "a_pct", "b_pct", "p", "p_holm")   # of a test, in the list of differences
 
 
 def read_report(path: str | os.PathLike) -> dict:
@@ -63,16 +69,36 @@ def compare(a: dict, b: dict) -> dict:
             "waves_valid": [ca["waves_valid"], cb["waves_valid"]],
             "waves_valid_pct": [ca["waves_valid_pct"], cb["waves_valid_pct"]],
             "waves_valid_ci": [ca.get("waves_valid_ci"), cb.get("waves_valid_ci")],
-            "waves_fisher_p": fisher(ca["waves_valid"], ca["trials"], cb["waves_valid"], cb["trials"]),
+            "waves": {"a_pct": ca["waves_valid_pct"], "b_pct": cb["waves_valid_pct"],
+                      "p": fisher(ca["waves_valid"], ca["trials"], cb["waves_valid"], cb["trials"])},
             "abrupt_changes": _mw(_per_trial(ca, "abrupt_changes"), _per_trial(cb, "abrupt_changes")),
             "exploration": {m: _mw(_per_trial(ca, "exploration", m), _per_trial(cb, "exploration", m))
                             for m in measures},
             "late_pct": {k: _mw(_per_trial(ca, "late_pct", k), _per_trial(cb, "late_pct", k))
                          for k in ("hand", "stick", "object")},
         }
+    family = _tests(rows)
+    for (_, _, test), adjusted in zip(family, holm([t["p"] for _, _, t in family])):
+        test["p_holm"] = adjusted
     return {"a": {"world": a["world"], "report": a["_path"], "iterations": a["iterations"]},
             "b": {"world": b["world"], "report": b["_path"], "iterations": b["iterations"]},
-            "conditions": rows}
+            "conditions": rows, "tests": len(family), "alpha": ALPHA,
+            "significant_after_holm": [{"condition": name, "measure": measure, **{k: t[k] for k in SHOWN if k in t}}
+                                       for name, measure, t in family if t["p_holm"] < ALPHA]}
+
+
+def _tests(rows: dict) -> list[tuple[str, str, dict]]:
+    """(condition, measure, test) of every test the comparison made, in the tables' order;
+    the waves test is a dict of its own (``rows[c]["waves"]``) so that it can carry its
+    adjusted p like the others."""
+    family = []
+    for name, r in rows.items():
+        family.append((name, "waves criteria met", r["waves"]))
+        if r["abrupt_changes"]:
+            family.append((name, "abrupt changes", r["abrupt_changes"]))
+        family += [(name, f"exploration {m}", t) for m, t in r["exploration"].items() if t]
+        family += [(name, f"late {k} %", t) for k, t in r["late_pct"].items() if t]
+    return family
 
 
 def markdown(result: dict) -> str:
@@ -90,7 +116,7 @@ def markdown(result: dict) -> str:
         ab = r["abrupt_changes"]
         ci = [f" [{x[0]:.0f}, {x[1]:.0f}]" if x else "" for x in r["waves_valid_ci"]]
         lines.append(f"| {name} | {r['trials'][0]} / {r['trials'][1]} | {r['waves_valid_pct'][0]:.0f}{ci[0]} "
-                     f"| {r['waves_valid_pct'][1]:.0f}{ci[1]} | {format_p(r['waves_fisher_p'])} | {pub.get('waves_valid', '-')} "
+                     f"| {r['waves_valid_pct'][1]:.0f}{ci[1]} | {format_p(r['waves']['p'])} | {pub.get('waves_valid', '-')} "
                      f"| {ab['a_median']:g} / {ab['b_median']:g} | {format_p(ab['p'])} | {pub.get('abrupt_changes_median', '-')} |")
     measures = list(next(iter(result["conditions"].values()))["exploration"])
     lines += ["", "## Exploration: median A / B (p)", "",
@@ -105,6 +131,16 @@ def markdown(result: dict) -> str:
         cells = [f"{e['a_median']:.1f} / {e['b_median']:.1f} ({format_p(e['p'])})" if e else "-"
                  for e in (r["late_pct"][k] for k in ("hand", "stick", "object"))]
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    found = result["significant_after_holm"]
+    lines += ["", "## After Holm's correction", "",
+              f"Over the {result['tests']} tests above (every p of the three tables), the differences with p < "
+              f"{result['alpha']:g} once Holm's correction is applied: "
+              + ("none." if not found else f"{len(found)}."), ""]
+    if found:
+        lines += ["| condition | measure | A / B | p | p after Holm |", "| --- | --- | ---: | ---: | ---: |"]
+        for f in found:
+            ab = (f"{f['a_median']:g} / {f['b_median']:g}" if "a_median" in f else f"{f['a_pct']:.0f} % / {f['b_pct']:.0f} %")
+            lines.append(f"| {f['condition']} | {f['measure']} | {ab} | {format_p(f['p'])} | {format_p(f['p_holm'])} |")
     return "\n".join(lines) + "\n"
 
 

@@ -82,3 +82,22 @@ def fisher(k1: int, n1: int, k2: int, n2: int) -> float:
     """Two-sided Fisher exact test of two proportions k1 / n1 and k2 / n2: p."""
     from scipy.stats import fisher_exact
     return float(fisher_exact([[k1, n1 - k1], [k2, n2 - k2]]).pvalue)
+
+
+def holm(pvalues) -> list[float]:
+    """Holm's step-down adjustment of a family of p-values, in their order: the i-th smallest
+    of m is multiplied by (m - i + 1), made non-decreasing along that order and capped at 1.
+    A test is significant at level a after the correction when its adjusted p is below a;
+    this controls the chance of any false difference in the family, with no assumption on
+    how the tests depend on each other (those of one comparison share their trials)."""
+    p = np.asarray(pvalues, dtype=float)
+    if p.ndim != 1 or np.isnan(p).any() or ((p < 0) | (p > 1)).any():
+        raise ValueError(f"holm: p-values must be a flat list within [0, 1], got {pvalues!r}")
+    order = np.argsort(p, kind="stable")
+    m = p.shape[0]
+    adjusted = np.empty(m)
+    running = 0.0
+    for rank, i in enumerate(order):
+        running = max(running, min(1.0, (m - rank) * float(p[i])))
+        adjusted[i] = running
+    return [float(x) for x in adjusted]
