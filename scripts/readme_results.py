@@ -7,7 +7,11 @@ regenerated from ``results/cogsci2016/report/report.json`` (kinematic),
 ``results/cogsci2016-mujoco/report/report.json`` (MuJoCo, once it has trials on the default
 DMP) and ``results/pydmps2014/cogsci2016/report/report.json`` (the superseded study): the
 trial counts, the verdicts on the paper's findings, Fig. 5's medians beside the authors'
-and Table 1. Nothing is typed by hand, so the README cannot drift from the reports.
+and Table 1. The block between ``<!-- contact:begin -->`` and ``<!-- contact:end -->``, the
+answer so far to the contact question, is regenerated from the contact study's report and
+its comparison with the magnet world (``results/contact/report/report.json``,
+``results/compare-contact/compare.json``) once they exist. Nothing is typed by hand, so the
+README cannot drift from the reports.
 """
 from __future__ import annotations
 
@@ -20,12 +24,17 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from hacob_mj.analysis.published import PAPER_ORDER, TABLE1  # noqa: E402
+from hacob_mj.analysis.stats import format_p  # noqa: E402
 
 BEGIN, END = "<!-- results:begin -->", "<!-- results:end -->"
 STUDIES = {"kinematic": ROOT / "results/cogsci2016/report/report.json",
            "MuJoCo": ROOT / "results/cogsci2016-mujoco/report/report.json",
            "kinematic, pydmps2014 (superseded)": ROOT / "results/pydmps2014/cogsci2016/report/report.json"}
 REQUIRED = ("kinematic", "kinematic, pydmps2014 (superseded)")   # the MuJoCo study may not have started
+CONTACT = ROOT / "results/contact/report/report.json"
+CONTACT_COMPARE = ROOT / "results/compare-contact/compare.json"
+CONTACT_BEGIN, CONTACT_END = "<!-- contact:begin -->", "<!-- contact:end -->"
+TOO_FEW = 5           # fewer trials than this in some condition: the block says they judge nothing yet
 FIG5_ROWS = ("hand", "stick_1", "stick_2", "object", "box_authors")
 
 
@@ -69,10 +78,9 @@ def block(reports: dict[str, dict]) -> str:
     for name, report in reports.items():
         if report is None:
             continue
-        verdicts = "; ".join(f"{f['finding']}: **{f['verdict']}**" for f in report["findings"])
         fewest = min(v["trials"] for v in report["conditions"].values())
-        caveat = f" (only {fewest} trial(s) in some condition: too few to judge)" if fewest < 5 else ""
-        lines.append(f"- The report's verdicts on the paper's findings, {name} world{caveat}: {verdicts}.")
+        caveat = f" (only {fewest} trial(s) in some condition: too few to judge)" if fewest < TOO_FEW else ""
+        lines.append(f"- The report's verdicts on the paper's findings, {name} world{caveat}: {_verdicts(report)}.")
     fig5 = kin["published"]["fig5"]
     lines += ["", "Fig. 5 at 100 000 iterations, medians: ours (kinematic, forestier2017) / the authors' "
               "(exact, 100 trials) / ours on pydmps2014. Bold: our median outside the authors' quartiles.", "",
@@ -102,6 +110,64 @@ def block(reports: dict[str, dict]) -> str:
     return "\n".join(lines)
 
 
+def _verdicts(report: dict) -> str:
+    return "; ".join(f"{f['finding']}: **{f['verdict']}**" for f in report["findings"])
+
+
+def contact_block(contact: dict, magnets: dict, comparison: dict) -> str:
+    """The contact study beside the magnet world's MuJoCo study and the paper: the report's
+    verdicts on the paper's three findings, the numbers behind them per condition, and the
+    differences between the two worlds that survive Holm's correction."""
+    fewest = min(v["trials"] for v in contact["conditions"].values())
+    caveat = (f" With {fewest} trial(s) in some condition, that judges nothing yet: the verdicts below "
+              "are where the numbers stand, not findings." if fewest < TOO_FEW else "")
+    found = comparison["significant_after_holm"]
+    diffs = ("none" if not found else "; ".join(
+        f"{f['condition']} {f['measure']} ("
+        + (f"{f['a_median']:g} with magnets, {f['b_median']:g} with contact" if "a_median" in f
+           else f"{f['a_pct']:.0f} % with magnets, {f['b_pct']:.0f} % with contact")
+        + f", p {format_p(f['p_holm'])} after correction)" for f in found))
+    lines = [f"**The answer so far** (generated from the reports): the contact study has {seeds_text(contact)}; "
+             f"the magnet world's MuJoCo study beside it has {seeds_text(magnets)}.{caveat}", "",
+             f"- The paper's findings with contact: {_verdicts(contact)} (with magnets: {_verdicts(magnets)}).",
+             f"- Differences between the two worlds that survive Holm's correction over the comparison's "
+             f"{comparison['tests']} tests ([`results/compare-contact/`](results/compare-contact/compare.md)): {diffs}.",
+             "", "Per condition, paper / magnets / contact: the median object cells (Fig. 5), the mean share of "
+             "'object' in the last 20 % of iterations (the paper's from the authors' exact curves), the share of "
+             "trials meeting the waves criteria (Table 1) and the median abrupt changes.", "",
+             "| condition | object cells | late 'object' % | waves criteria met % | abrupt changes |",
+             "| --- | ---: | ---: | ---: | ---: |"]
+    pub = contact["published"]
+    for c in PAPER_ORDER:
+        if c not in contact["conditions"] or c not in magnets["conditions"]:
+            continue
+        m, k = magnets["conditions"][c], contact["conditions"][c]
+        late_paper = pub["late_pct"].get(c, {}).get("pct", {}).get("object")
+        cells = [f"{pub['fig5']['object'][c]['median']:g} / {m['exploration']['object']['median']:g} / "
+                 f"{k['exploration']['object']['median']:g}",
+                 (f"{late_paper:.1f}" if late_paper is not None else "-")
+                 + f" / {m['behaviour_late_pct']['object']:.1f} / {k['behaviour_late_pct']['object']:.1f}",
+                 f"{TABLE1[c]['waves_valid']} / {m['waves_valid_pct']:.0f} / {k['waves_valid_pct']:.0f}",
+                 f"{TABLE1[c]['abrupt_changes_median']} / {m['abrupt_changes_median']:g} / "
+                 f"{k['abrupt_changes_median']:g}"]
+        lines.append(f"| {c} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def load_contact() -> tuple[dict, dict] | None:
+    """The contact study's report and its comparison, or None before the study has both."""
+    if not (CONTACT.is_file() and CONTACT_COMPARE.is_file()):
+        return None
+    return json.loads(CONTACT.read_text()), json.loads(CONTACT_COMPARE.read_text())
+
+
+def rewrite(text: str, begin: str, end: str, body: str) -> str:
+    if begin not in text or end not in text:
+        raise ValueError(f"README.md has no {begin} ... {end} block")
+    return re.sub(re.escape(begin) + ".*?" + re.escape(end), lambda _: f"{begin}\n{body}\n{end}",
+                  text, count=1, flags=re.S)
+
+
 def load_reports() -> dict[str, dict | None]:
     """The studies' report.json files (None for an optional one not there yet)."""
     missing = [str(STUDIES[n]) for n in REQUIRED if not STUDIES[n].is_file()]
@@ -117,15 +183,18 @@ def main() -> int:
         print(err, file=sys.stderr)
         return 2
     readme = ROOT / "README.md"
-    text = readme.read_text()
-    if BEGIN not in text or END not in text:
-        print(f"README.md has no {BEGIN} ... {END} block", file=sys.stderr)
+    contact = load_contact()
+    try:
+        text = rewrite(readme.read_text(), BEGIN, END, block(reports))
+        if contact is not None and reports["MuJoCo"] is not None:
+            text = rewrite(text, CONTACT_BEGIN, CONTACT_END, contact_block(contact[0], reports["MuJoCo"], contact[1]))
+    except ValueError as err:
+        print(err, file=sys.stderr)
         return 2
-    new = re.sub(re.escape(BEGIN) + ".*?" + re.escape(END), lambda _: f"{BEGIN}\n{block(reports)}\n{END}",
-                 text, count=1, flags=re.S)
-    readme.write_text(new)
+    readme.write_text(text)
     print("README.md: Results block rewritten from",
-          ", ".join(str(STUDIES[n].relative_to(ROOT)) for n, r in reports.items() if r is not None))
+          ", ".join(str(STUDIES[n].relative_to(ROOT)) for n, r in reports.items() if r is not None)
+          + (f"; contact block from {CONTACT.relative_to(ROOT)}, {CONTACT_COMPARE.relative_to(ROOT)}" if contact else ""))
     return 0
 
 
