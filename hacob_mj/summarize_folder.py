@@ -8,6 +8,13 @@ written: a summary in ``out`` of a *different* trial at the same place (another 
 other iterations), or a file there that is not a summary at all, is refused unless
 ``overwrite`` (a summary of the same trial in another format version is rewritten). Summaries under ``run_dir`` whose
 trial file is absent are copied too, so folders of summaries can be merged.
+
+Several run folders (the slices of one study run into separate folders, one per core) go
+into one ``out``; the same trial found twice is taken once, two different trials at one
+place are refused. With ``whole_seeds``, a study's summaries hold only seeds that every
+condition has finished (a report of whole seeds compares the conditions on the same seeds):
+the summaries of the other seeds go to ``pending`` if given, and move from there into
+``out`` once their seed is whole.
 """
 from __future__ import annotations
 
@@ -20,7 +27,7 @@ from pathlib import Path
 from . import summary_file as sfile
 from . import trial_log
 from .fileio import open_npz, write_atomic
-from .run_folder import TRIAL_GLOB, find_inputs, is_summary, summary_path
+from .run_folder import SUMMARY_SUFFIX, TRIAL_GLOB, find_inputs, is_summary, summary_path
 from .trial_summary import write_summary
 
 
@@ -30,6 +37,24 @@ class SummarizeOutcome:
     copied: list[Path] = field(default_factory=list)      # summaries copied as they were
     kept: list[Path] = field(default_factory=list)        # already up to date
     bad: list[str] = field(default_factory=list)          # unreadable or incomplete trial files
+    held: dict[int, list[str]] = field(default_factory=dict)   # whole_seeds: seed -> its finished conditions
+    pending: list[Path] = field(default_factory=list)     # whole_seeds: summaries written to ``pending``
+    promoted: list[Path] = field(default_factory=list)    # whole_seeds: in ``out`` now, off ``pending``
+
+
+def _label_seed(rel: Path) -> tuple[str, int]:
+    """(label, seed) of a suite's ``<label>/trial-<seed>.npz`` (or its summary)."""
+    name = rel.name[: -len(SUMMARY_SUFFIX)] if is_summary(rel) else rel.stem
+    seed = name[len("trial-"):]
+    if len(rel.parts) != 2 or not name.startswith("trial-") or not seed.isdigit():
+        raise ValueError(f"{rel}: whole seeds need a suite's layout, <condition>/trial-<seed>.npz")
+    return rel.parts[0], int(seed)
+
+
+def _summaries_in(folder: Path) -> set[tuple[str, int]]:
+    if not folder.is_dir():
+        return set()
+    return {_label_seed(p.relative_to(folder)) for p in folder.glob("*/trial-*" + SUMMARY_SUFFIX)}
 
 
 def _identity(path: Path) -> str | None:
@@ -52,29 +77,57 @@ def _same_trial_other_version(path: Path, want: str) -> bool:
             and sfile.identity(meta["trial"]) == want)
 
 
-def summarize(run_dir: str | os.PathLike, out: str | os.PathLike | None = None, *, overwrite: bool = False,
-              progress: bool = True) -> SummarizeOutcome:
-    run_dir = Path(run_dir)
-    out = Path(out) if out is not None else run_dir
-    if out.exists() and not out.is_dir():
-        raise ValueError(f"--out {out} is a file; summaries go into a folder")
-    inputs = find_inputs(run_dir)      # FileNotFoundError naming a missing run_dir
-    if not inputs:
-        raise ValueError(f"no trial files ({TRIAL_GLOB}) or summaries under {run_dir}")
+def summarize(run_dir: str | os.PathLike | list, out: str | os.PathLike | None = None, *, overwrite: bool = False,
+              progress: bool = True, whole_seeds: bool = False,
+              pending: str | os.PathLike | None = None) -> SummarizeOutcome:
+    """Summaries of the trials under ``run_dir`` (a folder, or a list of them) into ``out``
+    (default: beside the trial files; needed with several folders or ``whole_seeds``)."""
+    run_dirs = [Path(d) for d in (run_dir if isinstance(run_dir, (list, tuple)) else [run_dir])]
+    if not run_dirs:
+        raise ValueError("no run folder given")
+    if out is None and (len(run_dirs) > 1 or whole_seeds):
+        raise ValueError("--out is needed with several run folders or with --whole-seeds")
+    if pending is not None and not whole_seeds:
+        raise ValueError("--pending goes with --whole-seeds")
+    out = Path(out) if out is not None else run_dirs[0]
+    pending = Path(pending) if pending is not None else None
+    for folder, what in ((out, "--out"), (pending, "--pending")):
+        if folder is not None and folder.exists() and not folder.is_dir():
+            raise ValueError(f"{what} {folder} is a file; summaries go into a folder")
+    items = []                           # (input path, its place relative to its folder, from pending)
+    for d in run_dirs:
+        found = find_inputs(d)           # FileNotFoundError naming a missing folder
+        if not found:
+            raise ValueError(f"no trial files ({TRIAL_GLOB}) or summaries under {d}")
+        items += [(path, path.relative_to(d), False) for path in found]
+    if pending is not None and pending.is_dir():
+        items += [(path, path.relative_to(pending), True) for path in find_inputs(pending)]
     result = SummarizeOutcome()
-    plan, conflicts = [], []
-    for path in inputs:
-        rel = path.relative_to(run_dir)
+    root_of = {}                         # input -> where its summary goes (out or pending), or None
+    if whole_seeds:
+        finished = {_label_seed(rel) for _, rel, _ in items} | _summaries_in(out)
+        labels = {label for label, _ in finished}
+        for seed in sorted({s for _, s in finished}):
+            have = sorted(label for label in labels if (label, seed) in finished)
+            if len(have) < len(labels):
+                result.held[seed] = have
+        for path, rel, _ in items:
+            root_of[path] = pending if _label_seed(rel)[1] in result.held else out
+    plan, conflicts, planned, promoted = [], [], {}, []
+    for path, rel, from_pending in items:
+        root = root_of.get(path, out)
+        if root is None:
+            continue                     # a seed not yet whole, and no --pending: not written
         if is_summary(path):
-            dest, source = out / rel, path            # copied as it is
-            if dest.resolve() == path.resolve():
-                continue                              # a summary in its own folder: nothing to do
+            dest, source = root / rel, path            # copied as it is
             want = _identity(path)
             if want is None:
                 result.bad.append(f"{path}: unreadable summary, or of another format version")
                 continue
+            if dest.resolve() == path.resolve():
+                continue                              # a summary in its own folder: nothing to do
         else:
-            dest = out / summary_path(rel)
+            dest = root / summary_path(rel)
             try:
                 want = sfile.identity(trial_log.read_meta(path))
             except ValueError as err:
@@ -82,6 +135,13 @@ def summarize(run_dir: str | os.PathLike, out: str | os.PathLike | None = None, 
                 continue
             beside = summary_path(path)         # copied if it is this trial's, else reduced
             source = beside if beside != dest and _identity(beside) == want else None
+        if from_pending:
+            promoted.append((path, dest, want))
+        if dest in planned:                     # the same place from two folders
+            if planned[dest] != want:
+                conflicts.append(f"{dest} would summarise two different trials ({planned[dest]}; {path})")
+            continue
+        planned[dest] = want
         have = _identity(dest) if dest.exists() else None
         if have == want and have is not None:
             result.kept.append(dest)
@@ -109,6 +169,8 @@ def summarize(run_dir: str | os.PathLike, out: str | os.PathLike | None = None, 
                 else:
                     write_summary(path, dest=dest)
                     result.written.append(dest)
+                if pending is not None and dest.is_relative_to(pending):
+                    result.pending.append(dest)
             except ValueError as err:       # a trial file whose meta reads but whose arrays do not
                 result.bad.append(str(err))
             if bar is not None:
@@ -116,4 +178,10 @@ def summarize(run_dir: str | os.PathLike, out: str | os.PathLike | None = None, 
     finally:
         if bar is not None:
             bar.close()
+    for path, dest, want in promoted:   # off pending once its copy in out is there and is this trial
+        if _identity(dest) == want:
+            path.unlink()
+            result.promoted.append(dest)
+            if not any(path.parent.iterdir()):
+                path.parent.rmdir()
     return result

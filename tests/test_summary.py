@@ -197,3 +197,68 @@ def test_summarize_is_idempotent_copies_and_refuses_other_trials(tmp_path, capsy
     assert cli.main(["summarize", str(other), "--no-progress"]) == 1
     assert "skipped: " in capsys.readouterr().out and (other / "H-RMB" / "trial-2.summary.npz").exists()
     assert cli.main(["summarize", str(tmp_path / "missing")]) == 2
+
+
+def test_slices_in_two_folders_make_one_study_of_whole_seeds(tmp_path, capsys):
+    """Two cores, two run folders: their summaries go into one study folder, only seeds
+    that every condition has finished; the others wait in --pending and move in, bytes
+    unchanged, once the missing trial is there."""
+    conds = ("H-RMB", "H-P-AMB")
+    a = write_trials(tmp_path / "a", conditions=conds, seeds=(0, 1))
+    b = write_trials(tmp_path / "b", conditions=("H-RMB",), seeds=(5,))
+    study, pending = tmp_path / "study", tmp_path / "pending"
+    args = ["summarize", str(a), str(b), "--out", str(study), "--whole-seeds", "--pending", str(pending),
+            "--no-progress"]
+    assert cli.main(args) == 0
+    out = capsys.readouterr().out
+    assert "4 summaries written from trial files, 0 copied, 0 already up to date" in out
+    assert "seeds not yet whole, their summaries in " in out and "(1 new): 5 (H-RMB)" in out
+    assert sorted(p.relative_to(study).as_posix() for p in study.rglob("*.npz")) == [
+        f"{c}/trial-{s}.summary.npz" for c in sorted(conds) for s in (0, 1)]
+    assert [p.relative_to(pending).as_posix() for p in pending.rglob("*.npz")] == ["H-RMB/trial-5.summary.npz"]
+    waiting = (pending / "H-RMB" / "trial-5.summary.npz").read_bytes()
+    # the seed's other condition finishes in the first folder: seed 5 is whole and moves in
+    write_trials(tmp_path / "late", conditions=("H-P-AMB",), seeds=(5,))
+    (a / "H-P-AMB" / "trial-5.npz").write_bytes((tmp_path / "late" / "H-P-AMB" / "trial-5.npz").read_bytes())
+    assert cli.main(args) == 0
+    out = capsys.readouterr().out
+    assert "2 summaries written from trial files, 0 copied, 4 already up to date" in out
+    assert "1 of them moved from" in out and "not yet whole" not in out
+    assert (study / "H-RMB" / "trial-5.summary.npz").read_bytes() == waiting
+    assert not list(pending.rglob("*.npz")) and not (pending / "H-RMB").exists()
+    # without --pending the unfinished seeds are only named
+    c = write_trials(tmp_path / "c", conditions=("H-RMB",), seeds=(7,))
+    assert cli.main(["summarize", str(a), str(c), "--out", str(study), "--whole-seeds", "--no-progress"]) == 0
+    assert "seeds not yet whole, not written (no --pending): 7 (H-RMB)" in capsys.readouterr().out
+    assert not (study / "H-RMB" / "trial-7.summary.npz").exists()
+
+
+def test_the_same_trial_in_two_folders_is_taken_once_two_different_ones_are_refused(tmp_path, capsys):
+    a = write_trials(tmp_path / "a", conditions=("H-RMB",), seeds=(0,))
+    b = tmp_path / "b"
+    shutil.copytree(a, b)
+    result = summarize([a, b], tmp_path / "s", progress=False)
+    assert [p.name for p in result.written] == ["trial-0.summary.npz"] and not result.copied
+    other = write_trials(tmp_path / "other", conditions=("H-RMB",), seeds=(1,))
+    (b / "H-RMB" / "trial-0.npz").write_bytes((other / "H-RMB" / "trial-1.npz").read_bytes())
+    assert cli.main(["summarize", str(a), str(b), "--out", str(tmp_path / "t"), "--no-progress"]) == 2
+    assert "would summarise two different trials" in capsys.readouterr().err
+    assert not (tmp_path / "t").exists()
+
+
+@pytest.mark.parametrize("extra,match", [
+    ([], "--out is needed with several run folders"),
+    (["--out", "S", "--pending", "P"], "--pending goes with --whole-seeds"),
+])
+def test_summarize_refuses_what_it_cannot_do_before_writing(tmp_path, capsys, extra, match):
+    a = write_trials(tmp_path / "a", conditions=("H-RMB",), seeds=(0,))
+    extra = [str(tmp_path / e) if e in ("S", "P") else e for e in extra]
+    assert cli.main(["summarize", str(a), str(a), *extra, "--no-progress"]) == 2
+    assert match in capsys.readouterr().err and not list(tmp_path.glob("[SP]"))
+
+
+def test_whole_seeds_need_a_suites_layout(tmp_path):
+    root = tmp_path / "deep"
+    write_trials(root / "x", conditions=("H-RMB",), seeds=(0,))
+    with pytest.raises(ValueError, match=r"x/H-RMB/trial-0.npz: whole seeds need a suite's layout"):
+        summarize(root, tmp_path / "s", whole_seeds=True, progress=False)
