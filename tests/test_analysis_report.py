@@ -1,5 +1,6 @@
 """``analyze`` and ``hacob-mj analyze`` end to end on hand-built trial files."""
 import json
+import shutil
 
 import numpy as np
 import pytest
@@ -37,9 +38,16 @@ def suite(tmp_path_factory):
     return root
 
 
-def test_analyze_writes_every_file_with_the_documented_shape(suite, tmp_path):
-    report = analyze(suite, tmp_path / "out")
-    out = tmp_path / "out"
+@pytest.fixture(scope="module")
+def full(suite, tmp_path_factory):
+    """The suite's report with its figures, drawn once for the tests that read it (a report's
+    figures are most of its cost): (folder, the report analyze returned)."""
+    out = tmp_path_factory.mktemp("full") / "out"
+    return out, analyze(suite, out)
+
+
+def test_analyze_writes_every_file_with_the_documented_shape(suite, full):
+    out, report = full
     for name in FIGURES:
         assert (out / f"{name}.png").stat().st_size > 10_000 and (out / f"{name}.pdf").exists()
     on_disk = json.loads((out / "report.json").read_text())
@@ -75,9 +83,13 @@ def test_analyze_writes_every_file_with_the_documented_shape(suite, tmp_path):
 
 
 def test_cli_writes_into_the_run_directory(suite, capsys):
-    assert cli.main(["analyze", str(suite)]) == 0
-    assert (suite / "report.md").exists() and (suite / "fig4_behaviours.png").exists()
+    """Without --out the report goes into the run folder (its figures with it: the same
+    folder; test_analyze_writes_every_file draws them)."""
+    assert cli.main(["analyze", str(suite), "--no-figures"]) == 0
+    assert (suite / "report.md").exists() and (suite / "report.json").exists()
     assert "H-GR-AMB" in capsys.readouterr().out
+    for name in ("report.md", "report.json"):
+        (suite / name).unlink()          # the module's suite stays a folder of trials only
 
 
 def test_different_lengths_are_refused_naming_the_files(tmp_path):
@@ -387,12 +399,15 @@ def test_the_report_puts_fig5_and_the_dmp_set_beside_the_authors(suite, tmp_path
     assert rows and all(line.rstrip(" |").endswith(("yes", "**no**", "-")) for line in rows)
 
 
-def test_no_figures_writes_the_tables_and_keeps_the_earlier_figures_its_own(suite, tmp_path, capsys):
+def test_no_figures_writes_the_tables_and_keeps_the_earlier_figures_its_own(suite, full, tmp_path, capsys):
     """--no-figures: report.md and report.json as with figures, but for the figures'
     section and a note; the figure files an earlier report drew stay untouched and still
     its own, so the next report with figures replaces them without --overwrite."""
+    from hacob_mj.analysis.report import REPORT_FILES, owned
+    from hacob_mj.fileio import check_replaceable
     out = tmp_path / "out"
-    full = analyze(suite, out)
+    shutil.copytree(full[0], out)
+    full = full[1]
     pngs = {p.name: p.stat().st_mtime_ns for p in out.glob("*.png")}
     assert len(pngs) >= 6
     assert cli.main(["analyze", str(suite), "--out", str(out), "--no-figures"]) == 0
@@ -403,5 +418,6 @@ def test_no_figures_writes_the_tables_and_keeps_the_earlier_figures_its_own(suit
     md = (out / "report.md").read_text()
     assert "## Figures" not in md and "Figures not drawn (--no-figures)" in md
     assert {p.name: p.stat().st_mtime_ns for p in out.glob("*.png")} == pngs
-    assert cli.main(["analyze", str(suite), "--out", str(out)]) == 0           # no --overwrite needed
-    assert "## Figures" in (out / "report.md").read_text()
+    # every file there is the report's own: the next report with figures needs no --overwrite
+    assert {p.name for p in out.iterdir()} <= owned(out)
+    check_replaceable(out, REPORT_FILES, owned(out), "--out", False)

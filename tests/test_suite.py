@@ -283,9 +283,14 @@ def test_smoke_suite_end_to_end_with_report(tmp_path, capsys):
     for name in ("m", "s", "babbling_module", "interests"):
         setattr(stray, name, getattr(stray, name)[:-100])
     stray.save(out / "other" / "trial-9.npz")
-    assert main(["run", "smoke", "--out", str(out), "--no-progress"]) == 0
+    figures = {p.name: p.stat().st_mtime_ns for p in out.glob("*.png")}
+    assert len(figures) >= 6
+    assert main(["run", "smoke", "--out", str(out), "--no-progress", "--no-figures"]) == 0
     report = json.loads((out / "report.json").read_text())
     assert sorted(report["conditions"]) == names and report["conditions"]["H-RMB"]["trials"] == 1
+    assert report["figures"] == {} and {p.name: p.stat().st_mtime_ns for p in out.glob("*.png")} == figures
+    assert main(["run", "smoke", "--out", str(out), "--no-report", "--no-figures"]) == 2
+    assert "--no-figures is for the report" in capsys.readouterr().err
 
 
 def test_relabelled_condition_is_its_own_trial(tmp_path):

@@ -143,26 +143,32 @@ def test_the_report_from_summaries_alone_is_the_report_from_trial_files(tmp_path
         for p in (mixed / cond).glob("trial-*.npz"):
             p.unlink()
             shutil.copy(tmp_path / "sums" / cond / (p.stem + ".summary.npz"), p.parent)
-    from_trials = analyze(trials, tmp_path / "r_trials")
+    # the figures from summaries (how a committed study's report is made); the trial files'
+    # report draws none: its figures come from the same per-trial measures
+    from_trials = analyze(trials, tmp_path / "r_trials", figures=False)
     from_sums = analyze(tmp_path / "sums", tmp_path / "r_sums")
     assert from_trials["inputs"] == {"trial_files": 12, "summaries": 0, "summaries_beside_trial_files": 0}
     assert from_sums["inputs"] == {"trial_files": 0, "summaries": 12, "summaries_beside_trial_files": 0}
     on_disk = [json.loads((tmp_path / r / "report.json").read_text()) for r in ("r_trials", "r_sums")]
-    assert _without_inputs(on_disk[0]) == _without_inputs(on_disk[1])
+    figure_keys = ("figures", "figures_not_redrawn", "notes")
+    assert {k: v for k, v in _without_inputs(on_disk[0]).items() if k not in figure_keys} == \
+        {k: v for k, v in _without_inputs(on_disk[1]).items() if k not in figure_keys}
+    assert on_disk[0]["notes"] == on_disk[1]["notes"] + ["Figures not drawn (--no-figures); any figure files in "
+                                                         "this folder are an earlier report's."]
     # the mixed folder's report, without drawing its figures again
     from hacob_mj.analysis.report import build_report
     mixed_report = build_report(load_summaries(find_inputs(mixed))[0], mixed)
     assert mixed_report["inputs"] == {"trial_files": 6, "summaries": 6, "summaries_beside_trial_files": 0}
     assert json.loads(json.dumps(_without_inputs(mixed_report))) == \
-        {k: v for k, v in _without_inputs(on_disk[0]).items() if k not in ("figures", "notes", "skipped")}
+        {k: v for k, v in _without_inputs(on_disk[1]).items() if k not in ("figures", "notes", "skipped")}
     assert on_disk[0]["conditions"]["H-P-AMB"]["waves_valid"] == 3          # not an empty report
     assert on_disk[0]["timing"] == {"trials_timed": 12, "wall_time_s": 12 * 11.0, "cpu_time_s": 12 * 10.0}
-    for r in ("r_trials", "r_sums"):
-        made = sorted(p.name for p in (tmp_path / r).glob("*.png"))
-        assert made == ["exploration_curves.png", "fig3_interests.png", "fig4_behaviours.png",
-                        "fig5_exploration.png", "fig6_tool_choice.png", "fig_headline.png"]
+    made = sorted(p.name for p in (tmp_path / "r_sums").glob("*.png"))
+    assert made == ["exploration_curves.png", "fig3_interests.png", "fig4_behaviours.png",
+                    "fig5_exploration.png", "fig6_tool_choice.png", "fig_headline.png"]
     md = [(tmp_path / r / "report.md").read_text().split("\n", 4)[4] for r in ("r_trials", "r_sums")]
-    assert md[0].split("## The paper")[1] == md[1].split("## The paper")[1]
+    assert md[0].split("## The paper")[1].split("## Figures")[0].split("## Notes")[0] == \
+        md[1].split("## The paper")[1].split("## Figures")[0]
 
 
 def test_summarize_is_idempotent_copies_and_refuses_other_trials(tmp_path, capsys):

@@ -33,15 +33,17 @@ def add_parser(sub) -> None:
                    help="replace complete trial files that belong to another plan (other iterations, parameters), "
                         "and files named as the report's that an earlier report did not write")
     p.add_argument("--no-report", action="store_true", help="do not write the report at the end")
+    p.add_argument("--no-figures", action="store_true",
+                   help="the report's tables without its figures (most of a report's time), as analyze --no-figures")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=main)
 
 
-def _report(out: Path, files: list[Path], overwrite: bool) -> int:
+def _report(out: Path, files: list[Path], overwrite: bool, figures: bool) -> int:
     """The report of this suite's trials (not of other files the folder may hold)."""
     from ..analysis.report import analyze
     try:
-        analyze(out, files=[f for f in files if f.exists()], overwrite=overwrite)
+        analyze(out, files=[f for f in files if f.exists()], overwrite=overwrite, figures=figures)
     except (ValueError, KeyError, FileNotFoundError) as err:
         print(f"report: error: {err}", file=sys.stderr)
         return 1
@@ -58,6 +60,8 @@ def main(args) -> int:
 
     if args.address and args.executor != "ray":
         raise ValueError("--address is for --executor ray")
+    if args.no_figures and args.no_report:
+        raise ValueError("--no-figures is for the report, and --no-report asks for none")
     seeds = parse_seeds(args.seeds) if args.seeds is not None else None   # before the suite: a typo first
     suite = load_suite(args.suite)
     if args.trials is not None:
@@ -98,5 +102,5 @@ def main(args) -> int:
               file=sys.stderr)
     status = 0 if outcome.ok else 1
     if not args.no_report and outcome.done + outcome.reused > 0:
-        status = max(status, _report(outcome.out_dir, outcome.files, args.overwrite))
+        status = max(status, _report(outcome.out_dir, outcome.files, args.overwrite, not args.no_figures))
     return status
