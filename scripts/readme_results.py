@@ -25,6 +25,7 @@ sys.path.insert(0, str(ROOT))
 
 from hacob_mj.analysis.published import PAPER_ORDER, TABLE1  # noqa: E402
 from hacob_mj.analysis.stats import format_p  # noqa: E402
+from hacob_mj.seeds import format_seeds  # noqa: E402
 
 BEGIN, END = "<!-- results:begin -->", "<!-- results:end -->"
 STUDIES = {"kinematic": ROOT / "results/cogsci2016/report/report.json",
@@ -39,13 +40,13 @@ FIG5_ROWS = ("hand", "stick_1", "stick_2", "object", "box_authors")
 
 
 def seeds_text(report: dict) -> str:
-    """'seeds 0-49: 300 trials' (or the per-condition range when they differ)."""
+    """'seeds 0-49: 300 trials of 100 000 iterations, 50 per condition'; a set with gaps (two
+    slices run side by side) as its ranges, 'seeds 0-8, 19'."""
     conds = report["conditions"]
     counts = {c: v["trials"] for c, v in conds.items()}
     total = sum(counts.values())
-    lo = min(min(v["seeds"]) for v in conds.values())
-    hi = [max(v["seeds"]) for v in conds.values()]
-    span = f"seeds {lo}-{max(hi)}" if max(hi) > lo else f"seed {lo}"
+    seeds = sorted({s for v in conds.values() for s in v["seeds"]})
+    span = f"seeds {format_seeds(seeds)}" if len(seeds) > 1 else f"seed {seeds[0]}"
     per = min(counts.values()), max(counts.values())
     per_text = f"{per[0]} per condition" if per[0] == per[1] else f"{per[0]}-{per[1]} per condition"
     return f"{span}: {total} trials of 100 000 iterations, {per_text}"

@@ -57,3 +57,11 @@ def test_a_readme_without_the_contact_markers_is_refused_naming_them():
     script = load_script("readme_results")
     with pytest.raises(ValueError, match="<!-- contact:begin --> ... <!-- contact:end -->"):
         script.rewrite("no markers here", script.CONTACT_BEGIN, script.CONTACT_END, "x")
+
+
+def test_seeds_are_written_as_the_ranges_they_are():
+    script = load_script("readme_results")
+    report = {"conditions": {c: {"trials": 10, "seeds": [*range(9), 19]} for c in ("H-RMB", "F-RGB")}}
+    assert script.seeds_text(report) == "seeds 0-8, 19: 20 trials of 100 000 iterations, 10 per condition"
+    report["conditions"]["F-RGB"] = {"trials": 1, "seeds": [3]}
+    assert script.seeds_text(report) == "seeds 0-8, 19: 11 trials of 100 000 iterations, 1-10 per condition"
