@@ -28,6 +28,7 @@ from hacob_mj.analysis.stats import format_p  # noqa: E402
 from hacob_mj.seeds import format_seeds  # noqa: E402
 
 BEGIN, END = "<!-- results:begin -->", "<!-- results:end -->"
+COMPARE = ROOT / "results/compare/compare.json"
 STUDIES = {"kinematic": ROOT / "results/cogsci2016/report/report.json",
            "MuJoCo": ROOT / "results/cogsci2016-mujoco/report/report.json",
            "kinematic, pydmps2014 (superseded)": ROOT / "results/pydmps2014/cogsci2016/report/report.json"}
@@ -61,7 +62,20 @@ def cell(report: dict, condition: str, key: str) -> str:
     return f"{c['abrupt_changes_median']:g}"
 
 
-def block(reports: dict[str, dict]) -> str:
+def _differences(comparison: dict, a: str, b: str) -> str:
+    """The differences of a ``hacob-mj compare`` that survive Holm's correction, in words."""
+    found = comparison["significant_after_holm"]
+    head = f"the differences that survive Holm's correction over its {comparison['tests']} tests: "
+    if not found:
+        return head + "none"
+    return head + "; ".join(
+        f"{f['condition']} {f['measure']} ("
+        + (f"{f['a_median']:g} {a}, {f['b_median']:g} {b}" if "a_median" in f
+           else f"{f['a_pct']:.0f} % {a}, {f['b_pct']:.0f} % {b}")
+        + f", p {format_p(f['p_holm'])} after correction)" for f in found)
+
+
+def block(reports: dict[str, dict], comparison: dict | None = None) -> str:
     kin = reports["kinematic"]
     old = reports["kinematic, pydmps2014 (superseded)"]
     mj = reports.get("MuJoCo")
@@ -82,6 +96,9 @@ def block(reports: dict[str, dict]) -> str:
         fewest = min(v["trials"] for v in report["conditions"].values())
         caveat = f" (only {fewest} trial(s) in some condition: too few to judge)" if fewest < TOO_FEW else ""
         lines.append(f"- The report's verdicts on the paper's findings, {name} world{caveat}: {_verdicts(report)}.")
+    if mj and comparison:
+        lines.append(f"- Kinematic against MuJoCo ([`results/compare/`](results/compare/compare.md)): "
+                     f"{_differences(comparison, 'kinematic', 'MuJoCo')}.")
     fig5 = kin["published"]["fig5"]
     lines += ["", "Fig. 5 at 100 000 iterations, medians: ours (kinematic, forestier2017) / the authors' "
               "(exact, 100 trials) / ours on pydmps2014. Bold: our median outside the authors' quartiles.", "",
@@ -122,17 +139,11 @@ def contact_block(contact: dict, magnets: dict, comparison: dict) -> str:
     fewest = min(v["trials"] for v in contact["conditions"].values())
     caveat = (f" With {fewest} trial(s) in some condition, that judges nothing yet: the verdicts below "
               "are where the numbers stand, not findings." if fewest < TOO_FEW else "")
-    found = comparison["significant_after_holm"]
-    diffs = ("none" if not found else "; ".join(
-        f"{f['condition']} {f['measure']} ("
-        + (f"{f['a_median']:g} with magnets, {f['b_median']:g} with contact" if "a_median" in f
-           else f"{f['a_pct']:.0f} % with magnets, {f['b_pct']:.0f} % with contact")
-        + f", p {format_p(f['p_holm'])} after correction)" for f in found))
     lines = [f"**The answer so far** (generated from the reports): the contact study has {seeds_text(contact)}; "
              f"the magnet world's MuJoCo study beside it has {seeds_text(magnets)}.{caveat}", "",
              f"- The paper's findings with contact: {_verdicts(contact)} (with magnets: {_verdicts(magnets)}).",
-             f"- Differences between the two worlds that survive Holm's correction over the comparison's "
-             f"{comparison['tests']} tests ([`results/compare-contact/`](results/compare-contact/compare.md)): {diffs}.",
+             f"- Magnets against contact ([`results/compare-contact/`](results/compare-contact/compare.md)): "
+             f"{_differences(comparison, 'with magnets', 'with contact')}.",
              "", "Per condition, paper / magnets / contact: the median object cells (Fig. 5), the mean share of "
              "'object' in the last 20 % of iterations (the paper's from the authors' exact curves), the share of "
              "trials meeting the waves criteria (Table 1) and the median abrupt changes.", "",
@@ -153,6 +164,11 @@ def contact_block(contact: dict, magnets: dict, comparison: dict) -> str:
                  f"{k['abrupt_changes_median']:g}"]
         lines.append(f"| {c} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
+
+
+def load_comparison() -> dict | None:
+    """The kinematic-against-MuJoCo comparison, once there is one."""
+    return json.loads(COMPARE.read_text()) if COMPARE.is_file() else None
 
 
 def load_contact() -> tuple[dict, dict] | None:
@@ -186,7 +202,7 @@ def main() -> int:
     readme = ROOT / "README.md"
     contact = load_contact()
     try:
-        text = rewrite(readme.read_text(), BEGIN, END, block(reports))
+        text = rewrite(readme.read_text(), BEGIN, END, block(reports, load_comparison()))
         if contact is not None and reports["MuJoCo"] is not None:
             text = rewrite(text, CONTACT_BEGIN, CONTACT_END, contact_block(contact[0], reports["MuJoCo"], contact[1]))
     except ValueError as err:

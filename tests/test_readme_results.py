@@ -12,7 +12,9 @@ def test_readme_results_block_matches_the_committed_reports():
     reports = script.load_reports()
     text = (ROOT / "README.md").read_text()
     inside = text.split(script.BEGIN, 1)[1].split(script.END, 1)[0].strip("\n")
-    assert inside == script.block(reports), "README.md's Results are stale: run scripts/readme_results.py"
+    assert inside == script.block(reports, script.load_comparison()), \
+        "README.md's Results are stale: run scripts/readme_results.py"
+    assert "Kinematic against MuJoCo" in inside and "Holm's correction" in inside
 
 
 def test_readme_contact_block_matches_the_committed_contact_report():
@@ -44,8 +46,8 @@ def test_the_contact_block_says_what_it_is_from_and_how_far_it_can_be_trusted():
          "p": 0.0001, "p_holm": 0.0066},
         {"condition": "H-RMB", "measure": "waves criteria met", "a_pct": 88.0, "b_pct": 50.0, "p": 1e-4, "p_holm": 0.01}]
     text = script.contact_block(contact, magnets, found)
-    assert "H-P-AMB exploration object (2122 with magnets, 4619.5 with contact, p 0.0066 after correction)" in text
-    assert "H-RMB waves criteria met (88 % with magnets, 50 % with contact, p 0.01 after correction)" in text
+    assert "H-P-AMB exploration object (2122 with magnets, 4619.5 with contact, p 0.0066 after correction); " \
+        "H-RMB waves criteria met (88 % with magnets, 50 % with contact, p 0.01 after correction)" in text
     # one row per condition of both studies, in the paper's order, with the paper's values first
     rows = [line for line in text.splitlines() if line.startswith("| H-") or line.startswith("| F-")]
     assert [r.split(" | ")[0][2:] for r in rows] == ["F-RmB", "F-RGB", "H-RMB", "H-P-AMB", "H-GR-AMB", "H-P-AMB-CTC"]
