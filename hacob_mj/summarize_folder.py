@@ -103,36 +103,41 @@ def summarize(run_dir: str | os.PathLike | list, out: str | os.PathLike | None =
     if pending is not None and pending.is_dir():
         items += [(path, path.relative_to(pending), True) for path in find_inputs(pending)]
     result = SummarizeOutcome()
-    root_of = {}                         # input -> where its summary goes (out or pending), or None
-    if whole_seeds:
-        finished = {_label_seed(rel) for _, rel, _ in items} | _summaries_in(out)
-        labels = {label for label, _ in finished}
-        for seed in sorted({s for _, s in finished}):
-            have = sorted(label for label in labels if (label, seed) in finished)
-            if len(have) < len(labels):
-                result.held[seed] = have
-        for path, rel, _ in items:
-            root_of[path] = pending if _label_seed(rel)[1] in result.held else out
-    plan, conflicts, planned, promoted = [], [], {}, []
+    readable = []                        # (path, rel, from pending, the trial it is)
     for path, rel, from_pending in items:
-        root = root_of.get(path, out)
-        if root is None:
-            continue                     # a seed not yet whole, and no --pending: not written
         if is_summary(path):
-            dest, source = root / rel, path            # copied as it is
             want = _identity(path)
             if want is None:
                 result.bad.append(f"{path}: unreadable summary, or of another format version")
                 continue
-            if dest.resolve() == path.resolve():
-                continue                              # a summary in its own folder: nothing to do
         else:
-            dest = root / summary_path(rel)
             try:
                 want = sfile.identity(trial_log.read_meta(path))
             except ValueError as err:
                 result.bad.append(str(err))
                 continue
+        readable.append((path, rel, from_pending, want))
+    root_of = {}                         # input -> where its summary goes (out or pending), or None
+    if whole_seeds:                      # an unreadable file finishes no seed
+        finished = {_label_seed(rel) for _, rel, _, _ in readable} | _summaries_in(out)
+        labels = {label for label, _ in finished}
+        for seed in sorted({s for _, s in finished}):
+            have = sorted(label for label in labels if (label, seed) in finished)
+            if len(have) < len(labels):
+                result.held[seed] = have
+        for path, rel, _, _ in readable:
+            root_of[path] = pending if _label_seed(rel)[1] in result.held else out
+    plan, conflicts, planned, promoted = [], [], {}, []
+    for path, rel, from_pending, want in readable:
+        root = root_of.get(path, out)
+        if root is None:
+            continue                     # a seed not yet whole, and no --pending: not written
+        if is_summary(path):
+            dest, source = root / rel, path            # copied as it is
+            if dest.resolve() == path.resolve():
+                continue                              # a summary in its own folder: nothing to do
+        else:
+            dest = root / summary_path(rel)
             beside = summary_path(path)         # copied if it is this trial's, else reduced
             source = beside if beside != dest and _identity(beside) == want else None
         if from_pending:

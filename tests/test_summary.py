@@ -268,3 +268,16 @@ def test_whole_seeds_need_a_suites_layout(tmp_path):
     write_trials(root / "x", conditions=("H-RMB",), seeds=(0,))
     with pytest.raises(ValueError, match=r"x/H-RMB/trial-0.npz: whole seeds need a suite's layout"):
         summarize(root, tmp_path / "s", whole_seeds=True, progress=False)
+
+
+def test_an_unreadable_trial_finishes_no_seed(tmp_path, capsys):
+    a = write_trials(tmp_path / "a", conditions=("H-RMB", "H-P-AMB"), seeds=(0, 1))
+    (a / "H-P-AMB" / "trial-1.npz").write_bytes(b"cut short")
+    study, pending = tmp_path / "study", tmp_path / "pending"
+    assert cli.main(["summarize", str(a), "--out", str(study), "--whole-seeds", "--pending", str(pending),
+                     "--no-progress"]) == 1
+    out = capsys.readouterr().out
+    assert "seeds not yet whole, their summaries in" in out and ": 1 (H-RMB)" in out and "skipped: " in out
+    assert sorted(p.relative_to(study).as_posix() for p in study.rglob("*.npz")) == [
+        "H-P-AMB/trial-0.summary.npz", "H-RMB/trial-0.summary.npz"]
+    assert (pending / "H-RMB" / "trial-1.summary.npz").exists()
