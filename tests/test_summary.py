@@ -218,7 +218,7 @@ def test_slices_in_two_folders_make_one_study_of_whole_seeds(tmp_path, capsys):
     assert cli.main(args) == 0
     out = capsys.readouterr().out
     assert "4 summaries written from trial files, 0 copied, 0 already up to date" in out
-    assert "seeds not yet whole, their summaries in " in out and "(1 new): 5 (H-RMB)" in out
+    assert "seeds not yet whole, their summaries in " in out and "(1 new): 5 (finished: H-RMB)" in out
     assert sorted(p.relative_to(study).as_posix() for p in study.rglob("*.npz")) == [
         f"{c}/trial-{s}.summary.npz" for c in sorted(conds) for s in (0, 1)]
     assert [p.relative_to(pending).as_posix() for p in pending.rglob("*.npz")] == ["H-RMB/trial-5.summary.npz"]
@@ -235,7 +235,7 @@ def test_slices_in_two_folders_make_one_study_of_whole_seeds(tmp_path, capsys):
     # without --pending the unfinished seeds are only named
     c = write_trials(tmp_path / "c", conditions=("H-RMB",), seeds=(7,))
     assert cli.main(["summarize", str(a), str(c), "--out", str(study), "--whole-seeds", "--no-progress"]) == 0
-    assert "seeds not yet whole, not written (no --pending): 7 (H-RMB)" in capsys.readouterr().out
+    assert "seeds not yet whole, not written (no --pending): 7 (finished: H-RMB)" in capsys.readouterr().out
     assert not (study / "H-RMB" / "trial-7.summary.npz").exists()
 
 
@@ -277,7 +277,7 @@ def test_an_unreadable_trial_finishes_no_seed(tmp_path, capsys):
     assert cli.main(["summarize", str(a), "--out", str(study), "--whole-seeds", "--pending", str(pending),
                      "--no-progress"]) == 1
     out = capsys.readouterr().out
-    assert "seeds not yet whole, their summaries in" in out and ": 1 (H-RMB)" in out and "skipped: " in out
+    assert "seeds not yet whole, their summaries in" in out and ": 1 (finished: H-RMB)" in out and "skipped: " in out
     assert sorted(p.relative_to(study).as_posix() for p in study.rglob("*.npz")) == [
         "H-P-AMB/trial-0.summary.npz", "H-RMB/trial-0.summary.npz"]
     assert (pending / "H-RMB" / "trial-1.summary.npz").exists()

@@ -43,7 +43,7 @@ def main(args) -> int:
         where = (f"their summaries in {args.pending} ({len(result.pending)} new)" if args.pending
                  else "not written (no --pending)")
         print(f"seeds not yet whole, {where}: " + "; ".join(
-            f"{seed} ({', '.join(labels)})" for seed, labels in result.held.items()))
+            f"{seed} (finished: {', '.join(labels)})" for seed, labels in result.held.items()))
     for bad in result.bad:
         print(f"skipped: {bad}")
     return 1 if result.bad else 0
