@@ -28,6 +28,17 @@ def trial_relpath(label: str, seed: int) -> str:
     return f"{label}/trial-{seed}.npz"
 
 
+def label_seed(relpath: str | os.PathLike) -> tuple[str, int]:
+    """``trial_relpath`` backwards: (label, seed) of ``<label>/trial-<seed>.npz`` or of its
+    summary; ValueError for another layout."""
+    rel = Path(relpath)
+    name = rel.name[: -len(SUMMARY_SUFFIX)] if is_summary(rel) else rel.stem
+    seed = name[len("trial-"):]
+    if len(rel.parts) != 2 or not name.startswith("trial-") or not seed.isdigit():
+        raise ValueError(f"{rel}: not a suite's layout, <condition>/trial-<seed>.npz")
+    return rel.parts[0], int(seed)
+
+
 def is_summary(path: str | os.PathLike) -> bool:
     return Path(path).name.endswith(SUMMARY_SUFFIX)
 

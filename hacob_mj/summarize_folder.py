@@ -27,7 +27,7 @@ from pathlib import Path
 from . import summary_file as sfile
 from . import trial_log
 from .fileio import open_npz, write_atomic
-from .run_folder import SUMMARY_SUFFIX, TRIAL_GLOB, find_inputs, is_summary, summary_path
+from .run_folder import SUMMARY_SUFFIX, TRIAL_GLOB, find_inputs, is_summary, label_seed, summary_path
 from .trial_summary import write_summary
 
 
@@ -38,17 +38,14 @@ class SummarizeOutcome:
     kept: list[Path] = field(default_factory=list)        # already up to date
     bad: list[str] = field(default_factory=list)          # unreadable or incomplete trial files
     held: dict[int, list[str]] = field(default_factory=dict)   # whole_seeds: seed -> its finished conditions
-    pending: list[Path] = field(default_factory=list)     # whole_seeds: summaries written to ``pending``
     promoted: list[Path] = field(default_factory=list)    # whole_seeds: in ``out`` now, off ``pending``
 
 
 def _label_seed(rel: Path) -> tuple[str, int]:
-    """(label, seed) of a suite's ``<label>/trial-<seed>.npz`` (or its summary)."""
-    name = rel.name[: -len(SUMMARY_SUFFIX)] if is_summary(rel) else rel.stem
-    seed = name[len("trial-"):]
-    if len(rel.parts) != 2 or not name.startswith("trial-") or not seed.isdigit():
-        raise ValueError(f"{rel}: whole seeds need a suite's layout, <condition>/trial-<seed>.npz")
-    return rel.parts[0], int(seed)
+    try:
+        return label_seed(rel)
+    except ValueError as err:
+        raise ValueError(f"whole seeds need a suite's layout: {err}") from None
 
 
 def _summaries_in(folder: Path) -> set[tuple[str, int]]:
@@ -174,8 +171,6 @@ def summarize(run_dir: str | os.PathLike | list, out: str | os.PathLike | None =
                 else:
                     write_summary(path, dest=dest)
                     result.written.append(dest)
-                if pending is not None and dest.is_relative_to(pending):
-                    result.pending.append(dest)
             except ValueError as err:       # a trial file whose meta reads but whose arrays do not
                 result.bad.append(str(err))
             if bar is not None:

@@ -266,7 +266,7 @@ def test_summarize_refuses_what_it_cannot_do_before_writing(tmp_path, capsys, ex
 def test_whole_seeds_need_a_suites_layout(tmp_path):
     root = tmp_path / "deep"
     write_trials(root / "x", conditions=("H-RMB",), seeds=(0,))
-    with pytest.raises(ValueError, match=r"x/H-RMB/trial-0.npz: whole seeds need a suite's layout"):
+    with pytest.raises(ValueError, match=r"whole seeds need a suite.s layout: x/H-RMB/trial-0.npz: not a suite.s layout"):
         summarize(root, tmp_path / "s", whole_seeds=True, progress=False)
 
 
@@ -281,3 +281,12 @@ def test_an_unreadable_trial_finishes_no_seed(tmp_path, capsys):
     assert sorted(p.relative_to(study).as_posix() for p in study.rglob("*.npz")) == [
         "H-P-AMB/trial-0.summary.npz", "H-RMB/trial-0.summary.npz"]
     assert (pending / "H-RMB" / "trial-1.summary.npz").exists()
+
+
+def test_label_seed_is_the_layouts_inverse():
+    from hacob_mj.run_folder import label_seed, trial_relpath
+    assert label_seed(trial_relpath("H-P-AMB-eps", 17)) == ("H-P-AMB-eps", 17)
+    assert label_seed("F-RGB/trial-3.summary.npz") == ("F-RGB", 3)
+    for bad in ("trial-3.npz", "a/b/trial-3.npz", "F-RGB/trial-x.npz", "F-RGB/run-3.npz"):
+        with pytest.raises(ValueError, match="not a suite's layout"):
+            label_seed(bad)

@@ -40,7 +40,8 @@ def main(args) -> int:
     if result.promoted:
         print(f"{len(result.promoted)} of them moved from {args.pending}, their seeds now whole")
     if result.held:
-        where = (f"their summaries in {args.pending} ({len(result.pending)} new)" if args.pending
+        new = len(result.written) + len(result.copied) - there(result.written) - there(result.copied)
+        where = (f"their summaries in {args.pending} ({new} new)" if args.pending
                  else "not written (no --pending)")
         print(f"seeds not yet whole, {where}: " + "; ".join(
             f"{seed} (finished: {', '.join(labels)})" for seed, labels in result.held.items()))

@@ -78,6 +78,11 @@ def ramp_weights(ramp: int, substeps: int) -> np.ndarray:
     return w
 
 
+def hinge_actuators(model: mujoco.MjModel) -> np.ndarray:
+    """The actuators that drive a hinge (the arm's; the fingers' slides are not ramped)."""
+    return np.flatnonzero(model.jnt_type[model.actuator_trnid[:, 0]] == mujoco.mjtJoint.mjJNT_HINGE)
+
+
 class JointRamp:
     """The joint-target ramp a model declares, as the episode runner and the dm_control task
     both apply it: the hinge actuators, the commands that hold them at their rest angles (a
@@ -85,9 +90,8 @@ class JointRamp:
     substep's weight (``ramp_weights``)."""
 
     def __init__(self, model: mujoco.MjModel, ramp: int, substeps: int):
-        joints = model.actuator_trnid[:, 0]
-        self.actuators = np.flatnonzero(model.jnt_type[joints] == mujoco.mjtJoint.mjJNT_HINGE)
-        self.rest = model.qpos0[model.jnt_qposadr[joints[self.actuators]]] / np.pi
+        self.actuators = hinge_actuators(model)
+        self.rest = model.qpos0[model.jnt_qposadr[model.actuator_trnid[self.actuators, 0]]] / np.pi
         self.weights = ramp_weights(ramp, substeps)[:, None]
 
     def rows(self, prev: np.ndarray, cur: np.ndarray) -> np.ndarray:
@@ -181,8 +185,7 @@ class MujocoToolWorld(World):
         # steps' commands
         self.ramp_substeps = ramp_substeps_of(self.model)
         self._ramp = joint_ramp(self.model)
-        hinges = np.flatnonzero(self.model.jnt_type[self.model.actuator_trnid[:, 0]] == mujoco.mjtJoint.mjJNT_HINGE)
-        self._ramp_prev = np.empty((N_STEPS, len(hinges)))        # the steps' previous commands
+        self._ramp_prev = np.empty((N_STEPS, len(hinge_actuators(self.model))))   # the steps' previous commands
         self.n_dmps = int(max(commands.values())) + 1
         check_bounds(spec.motor_low, spec.motor_high, spec.name)
         self.dmp = dmp_set(spec.dmp or DEFAULT_DMP)
