@@ -390,3 +390,42 @@ def test_a_script_that_runs_a_suite_unguarded_is_told_what_is_missing(tmp_path):
             "(docs/extending.md)") in proc.stderr
     manifest = json.loads((tmp_path / "runs" / "one" / "manifest.json").read_text())
     assert "died while starting" in manifest["trials"][0]["error"]
+
+
+def test_a_fresh_run_folder_skips_the_trials_a_study_has_summarised(tmp_path):
+    """A study commits summaries, not trial files: resumed in a fresh checkout (no run
+    folder), a run skips the trials whose summaries the study holds, and runs the rest
+    to the bytes they would have had."""
+    from hacob_mj.summarize_folder import summarize
+    first = tmp_path / "first"
+    run(make_suite(), first)
+    study = tmp_path / "study"
+    summarize(first, study, progress=False)
+    for label in "AB":
+        (study / label / "trial-2.summary.npz").unlink()          # seed 2 not yet in the study
+    fresh = tmp_path / "fresh"
+    outcome = run(make_suite(), fresh, summarised_in=[study])
+    assert outcome.ok and (outcome.done, outcome.reused) == (2, 4)
+    assert files(fresh) == {rel: data for rel, data in files(first).items() if rel.endswith("trial-2.npz")}
+    entries = {t["file"]: t for t in json.loads((fresh / "manifest.json").read_text())["trials"]}
+    assert entries["A/trial-0.npz"]["status"] == "done" and entries["A/trial-0.npz"]["reused"]
+    assert entries["A/trial-0.npz"]["summarised_in"] == str(study / "A" / "trial-0.summary.npz")
+    assert not entries["A/trial-2.npz"]["reused"] and "summarised_in" not in entries["A/trial-2.npz"]
+    # a summary of another plan at a planned place is refused before anything runs
+    other = tmp_path / "other"
+    with pytest.raises(ValueError, match=r"4 summary file\(s\) in --skip-summarized folders are not of this "
+                                         r"plan's trials, e.g. .*trial-0.summary.npz: its iterations is 20, planned 30"):
+        run(make_suite(iterations=30), other, summarised_in=[study])
+    assert not files(other)
+    (study / "A" / "trial-1.summary.npz").write_bytes(b"not a summary")
+    with pytest.raises(ValueError, match=r"1 summary file.*trial-1.summary.npz: not a trial summary: not an .npz archive"):
+        run(make_suite(), tmp_path / "third", summarised_in=[study])
+    with pytest.raises(ValueError, match=r"--skip-summarized .*nowhere: no such folder"):
+        run(make_suite(), tmp_path / "fourth", summarised_in=[tmp_path / "nowhere"])
+
+
+def test_cli_skip_summarized_needs_no_report(tmp_path, capsys):
+    from hacob_mj.cli import main
+    assert main(["run", "smoke", "--out", str(tmp_path / "out"), "--skip-summarized", str(tmp_path)]) == 2
+    assert "--skip-summarized needs --no-report" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()

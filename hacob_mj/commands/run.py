@@ -32,6 +32,10 @@ def add_parser(sub) -> None:
     p.add_argument("--overwrite", action="store_true",
                    help="replace complete trial files that belong to another plan (other iterations, parameters), "
                         "and files named as the report's that an earlier report did not write")
+    p.add_argument("--skip-summarized", action="append", default=[], metavar="DIR",
+                   help="a folder of summaries in a run folder's layout (a study's summaries/ or pending/; "
+                        "repeatable): the planned trials whose summaries it holds are not run again (a study "
+                        "commits summaries, not trial files); needs --no-report")
     p.add_argument("--no-report", action="store_true", help="do not write the report at the end")
     p.add_argument("--no-figures", action="store_true",
                    help="the report's tables without its figures (most of a report's time), as analyze --no-figures")
@@ -62,6 +66,10 @@ def main(args) -> int:
         raise ValueError("--address is for --executor ray")
     if args.no_figures and args.no_report:
         raise ValueError("--no-figures is for the report, and --no-report asks for none")
+    if args.skip_summarized and not args.no_report:
+        raise ValueError("--skip-summarized needs --no-report: the run's report reads the trial files here, and "
+                         "the trials skipped for their summaries have none; report the study from its summaries "
+                         "(hacob-mj summarize, then hacob-mj analyze)")
     seeds = parse_seeds(args.seeds) if args.seeds is not None else None   # before the suite: a typo first
     suite = load_suite(args.suite)
     if args.trials is not None:
@@ -88,7 +96,7 @@ def main(args) -> int:
     try:
         outcome = run_suite(suite, out, workers=workers, executor=args.executor,
                             address=args.address, progress=not args.no_progress,
-                            overwrite=args.overwrite)
+                            overwrite=args.overwrite, summarised_in=args.skip_summarized)
     except KeyboardInterrupt:
         print(f"interrupted: rerun the same command to resume ({out})", file=sys.stderr)
         return 130

@@ -22,7 +22,7 @@ from typing import Callable
 from ..version import __version__
 from ..fileio import write_json_atomic
 from ..run_folder import MANIFEST, timing_path
-from .plan import TrialTask
+from .plan import DONE, TrialTask
 from .suite_file import Suite
 
 
@@ -40,10 +40,12 @@ class Tracker:
         self.echo = echo
         self.entries = {}
         for task in tasks:
-            state, _ = states[task.relpath]
+            state, why = states[task.relpath]
             entry = {"file": task.relpath, "label": task.label, "condition": task.condition,
-                     "seed": task.seed, "status": "done" if state == "done" else "pending"}
-            if state == "done":
+                     "seed": task.seed, "status": "done" if state in DONE else "pending"}
+            if state == "summarised":           # its summary elsewhere; no file here
+                entry.update({"reused": True, "summarised_in": why})
+            elif state == "done":
                 entry["reused"] = True
                 timing = timing_path(out_dir / task.relpath)
                 with contextlib.suppress(OSError, ValueError, KeyError, TypeError):
@@ -57,7 +59,7 @@ class Tracker:
             "conditions": [c.as_dict() for c in suite.conditions], "executor": executor,
             "workers": workers, "started_at": _now(),
         }
-        todo = [t for t in tasks if states[t.relpath][0] != "done"]
+        todo = [t for t in tasks if states[t.relpath][0] not in DONE]
         self.n_todo = len(todo)
         self.n_finished = 0
         self.failed: list[tuple[TrialTask, dict]] = []

@@ -22,8 +22,12 @@ from typing import Any, Callable
 from .. import trial_log
 from ..fileio import TEMPORARY_GLOB
 from ..run_folder import summary_path, trial_relpath
+from ..summary_file import load as load_summary
 from ..summary_file import up_to_date
 from .suite_file import Suite
+
+# the states of a planned trial that a run does not run (inspect_trial, inspect_summary)
+DONE = ("done", "summarised")
 
 
 @dataclass(frozen=True)
@@ -68,6 +72,35 @@ def _canonical(obj) -> str:
     return json.dumps(obj, sort_keys=True)
 
 
+def _mismatch(meta: dict, task: TrialTask) -> str:
+    """How a trial's meta differs from the planned trial's ('' if it is that trial)."""
+    planned = {"env": task.world, "condition": task.condition, "label": task.label,
+               "seed": task.seed, "iterations": task.iterations, "config": task.config}
+    for key, want in planned.items():
+        have = meta.get(key, meta.get("condition")) if key == "label" else meta.get(key)
+        if _canonical(have) != _canonical(want):
+            return f"its {key} is {_canonical(have)[:200]}, planned {_canonical(want)[:200]}"
+    return ""
+
+
+def inspect_summary(task: TrialTask, folder: Path) -> tuple[str, str]:
+    """('summarised' | 'missing' | 'conflict', why) for a planned trial in ``folder``, a
+    folder of summaries in a run folder's layout (a study's ``summaries/`` or ``pending/``):
+    'summarised' (why: the summary's path) when it holds this trial's summary, 'conflict'
+    when it holds another trial's or a file that is not a summary at that place. A study
+    commits its summaries, not its trial files, so a run that resumes a study in a fresh
+    checkout need not run again the trials whose summaries are already committed."""
+    path = Path(folder) / summary_path(task.relpath)
+    if not path.exists():
+        return "missing", ""
+    try:
+        meta = load_summary(path).meta["trial"]
+    except ValueError as err:                # names the file
+        return "conflict", str(err)
+    mismatch = _mismatch(meta, task)
+    return ("conflict", f"{path}: {mismatch}") if mismatch else ("summarised", str(path))
+
+
 def inspect_trial(task: TrialTask, out_dir: Path) -> tuple[str, str]:
     """('done' | 'unsummarised' | 'missing' | 'broken' | 'conflict', why). 'conflict' is a
     complete trial of another plan; 'unsummarised' a planned trial without its summary."""
@@ -79,12 +112,9 @@ def inspect_trial(task: TrialTask, out_dir: Path) -> tuple[str, str]:
     except (ValueError, FileNotFoundError) as err:
         why = str(err)
         return "broken", why if why.startswith(str(path)) else f"{path}: {why}"
-    planned = {"env": task.world, "condition": task.condition, "label": task.label,
-               "seed": task.seed, "iterations": task.iterations, "config": task.config}
-    for key, want in planned.items():
-        have = meta.get(key, meta.get("condition")) if key == "label" else meta.get(key)
-        if _canonical(have) != _canonical(want):
-            return "conflict", f"{path}: its {key} is {_canonical(have)[:200]}, planned {_canonical(want)[:200]}"
+    mismatch = _mismatch(meta, task)
+    if mismatch:
+        return "conflict", f"{path}: {mismatch}"
     if not up_to_date(summary_path(path), meta):
         return "unsummarised", f"{summary_path(path)}: missing, unreadable or not the summary of {path.name}"
     return "done", ""

@@ -16,13 +16,13 @@ import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Sequence
 
 from .. import envs
 from ..fileio import check_folder
 from .lock import exclusive_lock
 from .manifest import Tracker
-from .plan import TrialTask, clean_stale_temporaries, inspect_trial, plan, planned_config
+from .plan import DONE, TrialTask, clean_stale_temporaries, inspect_summary, inspect_trial, plan, planned_config
 from .pool import available_cores, run_processes
 from .suite_file import Suite
 from .worker import DEFAULT_TRIAL
@@ -55,6 +55,28 @@ def _summarise(tasks, states, out_dir: Path, progress: bool, echo) -> None:
             bar.close()
 
 
+def _summarised_elsewhere(tasks, states, folders) -> int:
+    """Mark the planned trials missing here whose summaries ``folders`` hold as
+    'summarised' (``plan.inspect_summary``); refuse one whose place holds another trial's
+    summary. Returns how many."""
+    conflicts, n = [], 0
+    for task in tasks:
+        if states[task.relpath][0] != "missing":
+            continue
+        for folder in folders:
+            state, why = inspect_summary(task, Path(folder))
+            if state == "conflict":
+                conflicts.append(why)
+            elif state == "summarised":
+                states[task.relpath] = (state, why)
+                n += 1
+                break
+    if conflicts:
+        raise ValueError(f"{len(conflicts)} summary file(s) in --skip-summarized folders are not of this plan's "
+                         f"trials, e.g. {conflicts[0]}; run without --skip-summarized, or name the study's own folders")
+    return n
+
+
 def _check_memory(suite: Suite, todo, workers: int) -> None:
     """Refuse before any trial starts if the trials that run at once cannot have their
     logs in memory here (each would fail alone, after its setup)."""
@@ -84,9 +106,14 @@ def run_suite(suite: Suite, out_dir: str | os.PathLike, *, workers: int | None =
               executor: str = "process", address: str | None = None,
               trial_ref: str | None = None, progress: bool = True, overwrite: bool = False,
               config_of: Callable[[str, dict], dict] = planned_config,
-              echo: Callable[[str], None] | None = None) -> SuiteOutcome:
+              echo: Callable[[str], None] | None = None,
+              summarised_in: Sequence[str | os.PathLike] = ()) -> SuiteOutcome:
     """Run what is left of the suite into ``out_dir``. Raises ValueError before running
-    anything if the folder holds complete trials of another plan (unless ``overwrite``)."""
+    anything if the folder holds complete trials of another plan (unless ``overwrite``).
+    ``summarised_in``: folders of summaries (a study's ``summaries/``, ``pending/``); a
+    trial missing from ``out_dir`` whose summary one of them holds is not run (it counts
+    as reused; the run folder gets no file of it), and a summary there of another plan at
+    a planned trial's place is refused, ``overwrite`` or not."""
     echo = echo or (lambda text: print(text, file=sys.stderr))
     trial_ref = trial_ref or DEFAULT_TRIAL
     if executor not in ("process", "ray"):
@@ -99,6 +126,9 @@ def run_suite(suite: Suite, out_dir: str | os.PathLike, *, workers: int | None =
                          "import path in the suite, world = 'package.module:name' (docs/extending.md)")
     check_folder(out_dir, "--out")        # a file there is bad input, not a file-system failure
     out_dir = Path(out_dir).resolve()
+    for folder in summarised_in:
+        if not Path(folder).is_dir():
+            raise ValueError(f"--skip-summarized {folder}: {'not a folder' if Path(folder).exists() else 'no such folder'}")
     tasks = plan(suite, config_of)
     t0 = time.perf_counter()
     with exclusive_lock(out_dir):
@@ -108,17 +138,21 @@ def run_suite(suite: Suite, out_dir: str | os.PathLike, *, workers: int | None =
         if conflicts and not overwrite:
             raise ValueError(f"{out_dir}: {len(conflicts)} complete trial file(s) of another plan, "
                              f"e.g. {conflicts[0]}; use another --out, or --overwrite to replace them")
+        summarised = _summarised_elsewhere(tasks, states, summarised_in)
         _summarise(tasks, states, out_dir, progress, echo)
         broken = [why for state, why in states.values() if state == "broken"]
         if broken:
             echo(f"{len(broken)} broken trial file(s) will be rerun:\n  " + "\n  ".join(broken))
-        todo = [t for t in tasks if states[t.relpath][0] != "done"]
+        todo = [t for t in tasks if states[t.relpath][0] not in DONE]
         n_workers = workers if workers is not None else (None if executor == "ray" else available_cores())
         if executor == "process" and trial_ref == DEFAULT_TRIAL and todo:
             _check_memory(suite, todo, n_workers)
         reused = len(tasks) - len(todo)
-        if reused:
-            echo(f"{reused} of {len(tasks)} trials already complete in {out_dir}: skipped")
+        if reused - summarised:
+            echo(f"{reused - summarised} of {len(tasks)} trials already complete in {out_dir}: skipped")
+        if summarised:
+            echo(f"{summarised} of {len(tasks)} trials already summarised in "
+                 f"{', '.join(map(str, summarised_in))}: skipped")
         tracker = Tracker(suite, tasks, states, out_dir, executor=executor, workers=n_workers,
                           progress=progress, echo=echo)
         try:
