@@ -11,6 +11,14 @@ best of the rounds is kept per side (highest rate, least time). Each run's figur
 written as JSON, and a Markdown table of before, after and their ratio is printed and
 written to ``OUT/compare.md``. The same seeds run in both trees: a change meant to be neutral must
 leave the outcomes alone, which ``hacob-mj trial`` and a byte comparison check, not this.
+
+``--this-world OLD=NEW`` runs this tree's trials on world NEW where the base's run on OLD, for
+a world that has been renamed since the base (the pydmps2014 worlds are the old defaults, to
+the byte), so that both sides run the same trials:
+
+    .venv/bin/python scripts/bench_compare.py --base fe9c6c4 --out /tmp/speed \
+        --this-world planar_tools_kinematic=planar_tools_kinematic_pydmps2014 \
+        --this-world planar_tools=planar_tools_pydmps2014
 """
 from __future__ import annotations
 
@@ -75,9 +83,21 @@ def figures(result: dict) -> dict[str, float]:
     return out
 
 
-def best(results: list[dict]) -> dict[str, float]:
-    """Per figure, the best of several rounds: the highest rate, the least time or memory."""
+def this_tree_args(run: str, renames: dict[str, str]) -> str:
+    """``run`` with each ``--trial-env OLD`` of ``renames`` naming its NEW world."""
+    words = run.split()
+    for k in range(len(words) - 1):
+        if words[k] == "--trial-env" and words[k + 1] in renames:
+            words[k + 1] = renames[words[k + 1]]
+    return " ".join(words)
+
+
+def best(results: list[dict], renames: dict[str, str] | None = None) -> dict[str, float]:
+    """Per figure, the best of several rounds: the highest rate, the least time or memory.
+    ``renames`` (OLD -> NEW): a figure of world NEW is named as OLD's, to pair with the base's."""
     rounds = [figures(r) for r in results]
+    for new, old in {v: k for k, v in (renames or {}).items()}.items():
+        rounds = [{name.replace(f" on {new}:", f" on {old}:"): v for name, v in r.items()} for r in rounds]
     out = {}
     for name in rounds[0]:
         values = [r[name] for r in rounds if name in r]
@@ -85,10 +105,10 @@ def best(results: list[dict]) -> dict[str, float]:
     return out
 
 
-def table(pairs: list[tuple[list[dict], list[dict]]], base: str) -> str:
+def table(pairs: list[tuple[list[dict], list[dict]]], base: str, renames: dict[str, str] | None = None) -> str:
     lines = [f"| figure | {base} | this tree | after / before |", "| --- | ---: | ---: | ---: |"]
     for old, new in pairs:
-        a, b = best(old), best(new)
+        a, b = best(old), best(new, renames)
         for name in a:
             if name in b and a[name]:
                 lines.append(f"| {name} | {a[name]:.4g} | {b[name]:.4g} | {b[name] / a[name]:.2f} |")
@@ -103,9 +123,17 @@ def main(argv=None) -> int:
                         help="bench argument strings, one run each (default: world+learner and three trials)")
     parser.add_argument("--rounds", type=int, default=2,
                         help="rounds per run, the cores swapped between rounds (default 2)")
+    parser.add_argument("--this-world", action="append", default=[], metavar="OLD=NEW",
+                        help="this tree runs world NEW where the base runs OLD (repeatable)")
     args = parser.parse_args(argv)
     if args.rounds < 1:
         parser.error("--rounds must be >= 1")
+    renames = {}
+    for item in args.this_world:
+        old, sep, new = item.partition("=")
+        if not (sep and old and new):
+            parser.error(f"--this-world takes OLD=NEW, got {item!r}")
+        renames[old] = new
     two_cores = (os.cpu_count() or 1) >= 2
     args.out = args.out.resolve()          # the benches run in a temporary folder
     args.out.mkdir(parents=True, exist_ok=True)
@@ -122,7 +150,8 @@ def main(argv=None) -> int:
                 procs = []
                 for core, (side, tree) in enumerate(sides):
                     json_path, log = args.out / f"{i}-{r}-{side}.json", args.out / f"{i}-{r}-{side}.log"
-                    p = start(tree, run, json_path, log, core if two_cores else None)
+                    p = start(tree, run if side == "base" else this_tree_args(run, renames), json_path, log,
+                              core if two_cores else None)
                     if not two_cores:
                         p.wait()
                     procs.append((side, p, json_path))
@@ -133,8 +162,9 @@ def main(argv=None) -> int:
                     rounds[side].append(json.loads(json_path.read_text()))
             pairs.append((rounds["base"], rounds["this"]))
             print(f"done: bench {run}", flush=True)
-    text = table(pairs, args.base)
-    (args.out / "compare.md").write_text(f"Measured by `scripts/bench_compare.py --base {args.base}`, "
+    text = table(pairs, args.base, renames)
+    worlds = "".join(f" --this-world {k}={v}" for k, v in renames.items())
+    (args.out / "compare.md").write_text(f"Measured by `scripts/bench_compare.py --base {args.base}{worlds}`, "
                                          f"both trees at the same time, one core each, best of {args.rounds} "
                                          f"round(s) with the cores swapped.\n\n" + text)
     print(text)

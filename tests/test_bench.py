@@ -37,6 +37,18 @@ def test_compare_keeps_the_best_round_per_side_and_divides():
     assert "| trial c on w: peak RSS MiB | 250 | 240 | 0.96 |" in rows
 
 
+def test_compare_pairs_a_renamed_world_with_the_base_s():
+    c = load_script("bench_compare")
+    renames = {"w": "w_pydmps2014"}
+    assert c.this_tree_args("trial --trial-env w --trial-condition c", renames) == \
+        "trial --trial-env w_pydmps2014 --trial-condition c"
+    assert c.this_tree_args("trial --trial-env w2 --trial-condition c", renames) == "trial --trial-env w2 --trial-condition c"
+    trial = lambda env, s: {"trial": {"env": env, "condition": "c", "wall_time_s": s, "peak_rss_mib": 1.0}}
+    rows = c.table([([trial("w", 60.0)], [trial("w_pydmps2014", 30.0)])], "abc", renames).splitlines()
+    assert "| trial c on w: seconds | 60 | 30 | 0.50 |" in rows
+    assert not [r for r in rows if "pydmps2014" in r]
+
+
 def test_the_parts_script_times_each_part_of_an_episode_and_of_the_late_scoring():
     parts = load_script("bench_parts")
     us = parts.episode_parts(1, episodes=8, sticks=3)
