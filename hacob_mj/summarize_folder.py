@@ -39,6 +39,7 @@ class SummarizeOutcome:
     bad: list[str] = field(default_factory=list)          # unreadable or incomplete trial files
     held: dict[int, list[str]] = field(default_factory=dict)   # whole_seeds: seed -> its finished conditions
     promoted: list[Path] = field(default_factory=list)    # whole_seeds: in ``out`` now, off ``pending``
+    empty: list[Path] = field(default_factory=list)       # run folders with nothing to summarise
 
 
 def _label_seed(rel: Path) -> tuple[str, int]:
@@ -92,14 +93,16 @@ def summarize(run_dir: str | os.PathLike | list, out: str | os.PathLike | None =
         if folder is not None and folder.exists() and not folder.is_dir():
             raise ValueError(f"{what} {folder} is a file; summaries go into a folder")
     items = []                           # (input path, its place relative to its folder, from pending)
+    result = SummarizeOutcome()
     for d in run_dirs:
         found = find_inputs(d)           # FileNotFoundError naming a missing folder
         if not found:
-            raise ValueError(f"no trial files ({TRIAL_GLOB}) or summaries under {d}")
+            result.empty.append(d)       # (a slice's folder before its first trial ends)
         items += [(path, path.relative_to(d), False) for path in found]
+    if not items:
+        raise ValueError(f"no trial files ({TRIAL_GLOB}) or summaries under {', '.join(map(str, run_dirs))}")
     if pending is not None and pending.is_dir():
         items += [(path, path.relative_to(pending), True) for path in find_inputs(pending)]
-    result = SummarizeOutcome()
     readable = []                        # (path, rel, from pending, the trial it is)
     for path, rel, from_pending in items:
         if is_summary(path):

@@ -237,6 +237,16 @@ def test_slices_in_two_folders_make_one_study_of_whole_seeds(tmp_path, capsys):
     assert cli.main(["summarize", str(a), str(c), "--out", str(study), "--whole-seeds", "--no-progress"]) == 0
     assert "seeds not yet whole, not written (no --pending): 7 (finished: H-RMB)" in capsys.readouterr().out
     assert not (study / "H-RMB" / "trial-7.summary.npz").exists()
+    # a slice's folder with nothing finished yet (its trials all skipped for their committed
+    # summaries, or none ended) is named and passed over; with nothing anywhere, refused
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    assert cli.main(["summarize", str(a), str(empty), "--out", str(study), "--whole-seeds", "--pending",
+                     str(pending), "--no-progress"]) == 0
+    out = capsys.readouterr().out
+    assert f"no trial files or summaries under {empty}: nothing from it" in out and "5 already up to date" in out
+    assert cli.main(["summarize", str(empty), str(empty), "--out", str(study), "--no-progress"]) == 2
+    assert f"no trial files (trial-*.npz) or summaries under {empty}, {empty}" in capsys.readouterr().err
 
 
 def test_the_same_trial_in_two_folders_is_taken_once_two_different_ones_are_refused(tmp_path, capsys):

@@ -45,6 +45,8 @@ def main(args) -> int:
                  else "not written (no --pending)")
         print(f"seeds not yet whole, {where}: " + "; ".join(
             f"{seed} (finished: {', '.join(labels)})" for seed, labels in result.held.items()))
+    for folder in result.empty:
+        print(f"no trial files or summaries under {folder}: nothing from it")
     for bad in result.bad:
         print(f"skipped: {bad}")
     return 1 if result.bad else 0
