@@ -304,6 +304,39 @@ def test_after_the_grasp_only_steps_clear_of_the_ball_run_coarse(world, fine, se
     assert np.abs(S[:, BALL] - R[:, BALL]).max() < 1e-3
 
 
+# An episode of the contact study (H-GR-AMB, seed 13, iteration 98 140): stick 2 pushes the
+# ball, is let go at step 25, and the ball coasts back into it during the quiet steps after.
+# Run as one coarse stretch (the clearance tested at its first step only), that contact came
+# at the coarse timestep and MuJoCo diverged (mjWARN_BADQACC at stick 2's x, step 32).
+COASTING_INTO_A_STICK = np.array([
+    -0.15448954816548743, 0.29626104791809804, -0.45578580388944995, -0.34004742537943217,
+    -0.0574908798434321, 0.36982262324748244, 0.18059497695376858, 0.8619603389755468,
+    0.0851509570564022, 0.7913168119111789, 0.1492719783601948, -0.4529397343795291])
+
+
+def test_a_ball_coasting_into_a_let_go_stick_meets_it_at_the_fine_timestep(world, fine):
+    """The learner's path (``execute``: quiet steps in stretches): after the release the
+    stretch runs a step at a time while the ball moves, the steps still clear of the stick
+    coarse and those from the first that is not fine; the episode is stable and its outcome
+    the all-fine world's (same category; the ball within 2e-3, measured 1.65e-3: a coast
+    run partly coarse ends where the all-fine one does but not at the same time, so the
+    ball meets the let-go stick a little later, docs/contact.md). Every step under the
+    rules (``run_episode``) runs the same steps at the same settings, and no step that ran
+    coarse had a contact."""
+    from hacob_mj.analysis.behaviour import behaviour
+    S = world.execute(COASTING_INTO_A_STICK)
+    assert world.grasp_step == 8
+    assert world.step_substeps[26] == 3 and (world.step_substeps[27:] == 68).all()
+    stretch = world.step_substeps.copy()
+    substeps, touched, _, _ = contact_steps(world, COASTING_INTO_A_STICK[None])
+    assert (substeps[0] == stretch).all()
+    assert touched[0, 27:].any() and not (touched & (substeps == 3)).any()
+    R = fine.execute(COASTING_INTO_A_STICK)
+    rule = world.spec.behaviour
+    assert behaviour(S[None], rule) == behaviour(R[None], rule)
+    assert np.abs(S - R).max() < 2e-3
+
+
 def test_the_clearance_bounds_a_sweep_a_coasting_ball_and_a_moving_free_stick():
     """Stick 1 held, the arm still, far from the ball: clear. A command that sweeps the
     stick over the ball is not; a ball coasting towards the stick is clear while it cannot

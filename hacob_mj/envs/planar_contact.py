@@ -436,8 +436,19 @@ class MujocoContactWorld(MujocoPlanarWorld):
 
     def _advance(self, controls: np.ndarray, t: int, u: int, episode: int, fresh: bool = False) -> None:
         """The base's, from the rows of the settings in use (after the first grasp: chosen
-        at the stretch's first step; with nothing held the arm alone cannot touch the ball,
-        so a stretch clear at its start stays clear)."""
+        at the stretch's first step). With nothing held the arm alone cannot touch the ball,
+        so a stretch clear at its start stays clear while the ball and the sticks are at
+        rest. Where one of them still moves (the ball coasting after a push, a stick it
+        hit), the stretch runs one control step at a time, each chosen on its own: the
+        clearance test bounds a coasting ball's way over one control step, not over a
+        stretch of them (run as one, a stretch could go on coarse while the ball coasted
+        into a stick)."""
+        if u > t and self._grasped and self.coarse_clear_of_ball and np.any(self.data.qvel[self._watch]):
+            for s in range(t, u + 1):
+                if s > t:                     # the clearance reads positions (end_step's, at t)
+                    mujoco.mj_kinematics(self.model, self.data)
+                self._advance(controls, s, s, episode, fresh and s == t)
+            return
         self._choose(t)
         if self.physics is self.coarse:
             controls = self._coarse_inputs[0]
