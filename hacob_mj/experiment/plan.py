@@ -22,8 +22,7 @@ from typing import Any, Callable
 from .. import trial_log
 from ..fileio import TEMPORARY_GLOB
 from ..run_folder import summary_path, trial_relpath
-from ..summary_file import load as load_summary
-from ..summary_file import up_to_date
+from ..summary_file import load as load_summary, up_to_date
 from .suite_file import Suite
 
 # the states of a planned trial that a run does not run (inspect_trial, inspect_summary)
