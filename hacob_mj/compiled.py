@@ -11,9 +11,18 @@ Why ahead of time: a process that imports numba to compile or load its cache hol
 ~160 MiB more (LLVM), whatever it runs; the extension needs numpy only. It is built once
 per machine and source, in a separate process (so that process alone loads numba), into
 ``$HACOB_MJ_KERNELS_DIR`` (default ``~/.cache/hacob-mj/kernels``), under a name keyed by
-the sources of ``MODULES`` and the numba, numpy and Python versions: an edited kernel is
-rebuilt, never run stale. Parallel processes wait on one build (a file lock). The first
-build takes about 30 s (README, Speed).
+the sources of ``MODULES``, the numba, numpy and Python versions and the processor: an
+edited kernel is rebuilt, never run stale. Parallel processes wait on one build (a file
+lock). The first build takes about 30 s (README, Speed).
+
+The extension is compiled for the processor it runs on (its vector instructions: the
+late interest scoring's filter runs 2.5 times as fast with them as with the generic
+x86-64 set), where that processor can be identified without loading LLVM (Linux's
+``/proc/cpuinfo``); elsewhere for the generic one. A machine with another processor, a
+cluster node sharing the cache folder, say, builds its own. Neither choice changes a
+number: no kernel lets the compiler reorder floating-point sums, and the one allowed to
+fuse a multiply and an add (``fastmath=``) only filters, with a margin, before an exact
+choice.
 
 ``HACOB_MJ_KERNELS=python`` runs the plain functions (tests compare the two).
 """
@@ -33,7 +42,8 @@ from pathlib import Path
 from types import SimpleNamespace
 
 # the modules that define kernels, in build order
-MODULES = ("hacob_mj.dmp", "hacob_mj.envs.kinematic", "hacob_mj.agent.nn_index")
+MODULES = ("hacob_mj.dmp", "hacob_mj.envs.kinematic", "hacob_mj.agent.nn_index", "hacob_mj.agent.prefix_knn",
+           "hacob_mj.agent.grouped_index")
 EXTENSION = "_hacob_mj_kernels"
 _BUILDING = os.environ.get("HACOB_MJ_KERNELS_BUILD") == "1"
 _EXPORTS: dict[str, list[tuple[str, str]]] = {}      # module -> [(function name, signature)]
@@ -42,18 +52,24 @@ _EXT = None
 _WARNED = False
 
 
-def kernel(arg=None, *, inline: bool = False):
+def kernel(arg=None, *, inline: bool = False, fastmath: frozenset = frozenset()):
     """Mark a kernel. ``@kernel``: a helper that kernels call; ``@kernel("void(f8[:], ...)")``:
     one that Python calls, with its numba signature (arrays of any layout: ``f8[:]``).
     ``@kernel(inline=True)``: a helper inlined into its callers, for a small one called in
     a hot loop (a call that passes arrays costs reference counting each time, more than
-    such a helper's work); a loop that the compiler vectorises is better left a call."""
+    such a helper's work); a loop that the compiler vectorises is better left a call.
+    ``@kernel(fastmath={"contract", ...})``: a helper compiled with those of LLVM's
+    floating-point freedoms (the exported functions take none: numba's ahead-of-time
+    compiler has no such option), for a filter whose margin covers any rounding."""
     def mark(func, signature=None):
         if signature is not None:
             _EXPORTS.setdefault(func.__module__, []).append((func.__name__, signature))
         if _BUILDING:
             from numba import njit
-            return njit(inline="always")(func) if inline else njit(func)
+            options = {"inline": "always"} if inline else {}
+            if fastmath:
+                options["fastmath"] = set(fastmath)
+            return njit(**options)(func)
         return func
     if callable(arg):
         return mark(arg)
@@ -77,7 +93,27 @@ def _key() -> str:
     except Exception:                       # noqa: BLE001 - not installed: no build
         numba_version = "none"
     h.update(f"{numba_version} {numpy.__version__} {sys.version} {sysconfig.get_platform()}".encode())
+    h.update(_processor().encode())
     return h.hexdigest()[:16]
+
+
+def _processor() -> str:
+    """This machine's processor and its instruction sets, from Linux's ``/proc/cpuinfo``
+    (its model and flag lines), or "" where they cannot be read: then the extension is
+    built for the generic instruction set of its platform."""
+    try:
+        lines = Path("/proc/cpuinfo").read_text().splitlines()
+    except OSError:
+        return ""
+    keep = sorted({" ".join(line.split()) for line in lines
+                   if line.startswith(("model name", "flags", "Features", "CPU implementer", "CPU part"))})
+    return "\n".join(keep)
+
+
+def target_cpu() -> str:
+    """The processor the extension is compiled for: "host" (this one) where it can be
+    identified, else "" (the platform's generic instruction set)."""
+    return "host" if _processor() else ""
 
 
 def _directory() -> Path:
@@ -179,6 +215,7 @@ def _main(target: str) -> None:
         cc = CC(EXTENSION)
         cc.output_dir = tmp
         cc.verbose = False
+        cc.target_cpu = target_cpu()
         for module in MODULES:
             mod = importlib.import_module(module)
             for name, signature in _EXPORTS.get(module, []):

@@ -90,6 +90,19 @@ def test_the_extension_is_keyed_by_its_sources(monkeypatch, tmp_path):
     assert compiled.extension_path().parent.parent == tmp_path / "cache"
 
 
+def test_the_extension_is_built_for_this_processor_and_keyed_by_it(monkeypatch):
+    # built for the processor it runs on, so another processor (a node sharing the cache
+    # folder) must get another extension; unreadable, the generic instruction set
+    here = compiled._processor()
+    assert "flags" in here or "Features" in here            # Linux: /proc/cpuinfo's lines
+    assert compiled.target_cpu() == "host"
+    key = compiled._key()
+    monkeypatch.setattr(compiled, "_processor", lambda: here + " avx9000")
+    assert compiled._key() != key
+    monkeypatch.setattr(compiled, "_processor", lambda: "")
+    assert compiled.target_cpu() == ""
+
+
 def test_a_failed_build_says_why_and_falls_back_to_the_plain_functions(monkeypatch, tmp_path):
     monkeypatch.setattr(compiled, "_LOADED", {})
     monkeypatch.setattr(compiled, "_EXT", None)

@@ -52,22 +52,13 @@ def test_ties_across_groups_are_all_returned():
 
 @pytest.mark.parametrize("compiled", [True, False])
 def test_far_groups_are_skipped(compiled, monkeypatch):
-    from hacob_mj.compiled import kernels
     rng = np.random.default_rng(0)
     index = GroupedIndex(4, [3], compiled=compiled)
     for g in (-1.0, 1.0):
         for p in rng.uniform(-1, 1, (500, 3)):
             index.add([*p, g])
     scanned = []
-    if compiled:                                       # the group scan's kernel
-        fast = kernels("hacob_mj.agent.nn_index")
-        original = fast._filter_min
-
-        def counting(pt, sq, n, x, approx):
-            scanned.append(n)
-            return original(pt, sq, n, x, approx)
-        monkeypatch.setattr(fast, "_filter_min", counting)
-    else:                                              # numpy's
+    if not compiled:                                   # numpy's scan
         original = np.einsum
 
         def counting(spec, a, b):
@@ -75,6 +66,8 @@ def test_far_groups_are_skipped(compiled, monkeypatch):
             return original(spec, a, b)
         monkeypatch.setattr(np, "einsum", counting)
     index.nearest([0.0, 0.0, 0.0, 1.0])
+    if compiled:                                       # the kernel says how many it scanned
+        scanned = [int(index._result[1])]
     assert scanned == [500]                            # the -1 group (c = 4) was not scanned
 
 
@@ -159,3 +152,38 @@ def test_groups_keep_differences_below_float32_resolution():
         ids, d = index.nearest(q)
         want, dmin = brute_nearest(data, q)
         assert np.array_equal(ids, want) and d == dmin
+
+
+@pytest.mark.parametrize("compiled", [True, False])
+def test_more_ties_than_the_answer_buffer_holds(compiled):
+    # 300 copies of one point among others: every copy is returned, in order
+    rng = np.random.default_rng(13)
+    index = GroupedIndex(5, [4], compiled=compiled)
+    data = np.column_stack([rng.uniform(-1, 1, (900, 4)), rng.choice([-1.0, 1.0], 900)])
+    data[rng.choice(900, 300, replace=False)] = [0.5, 0.5, 0.5, 0.5, 1.0]
+    for p in data:
+        index.add(p)
+    ids, d = index.nearest([0.5, 0.5, 0.5, 0.52, 1.0])
+    want, dmin = brute_nearest(data, np.array([0.5, 0.5, 0.5, 0.52, 1.0]))
+    assert len(ids) == 300 and np.array_equal(ids, want) and d == dmin
+
+
+def test_the_compiled_query_is_its_plain_python_source():
+    # the kernel's plain source (what runs where nothing is compiled, here called directly)
+    # answers as the compiled one
+    from hacob_mj.agent import grouped_index as G
+    from hacob_mj.compiled import kernels
+    rng = np.random.default_rng(14)
+    data = flat_like(rng, 700)
+    index = GroupedIndex(15, [6, 7, 8], capacity=4, blocks=[range(6), range(9, 15)])
+    for p in data:
+        index.add(p)
+    for q in (rng.uniform(-1, 1, 15), data[5], data[0] + 1e-3):
+        outs = []
+        for f in (kernels(G.__name__)._grouped_nearest, G._grouped_nearest):
+            out, result = np.empty(800, dtype=np.int64), np.empty(2)
+            count = f(q, index._p, index._continuous, index._fixed, index._values, index._store, index._rows_at,
+                      index._slots_at, index._capacity, index._count, index._scan, index._scan_at, index._ids,
+                      index._approx, index._sq_max, index._xs, out, result)
+            outs.append((out[:count].tolist(), result.tolist()))
+        assert outs[0] == outs[1] and outs[0][0] == brute_nearest(data, q)[0].tolist()

@@ -19,39 +19,29 @@ The answer is ``ExactIndex.nearest``'s: every point at the exact minimum of ``sq
 over all stored points. The scans are filters with the same float32 error margin as
 ``ExactIndex``; the final choice is made on ``sqdist`` of the full stored rows. Only
 ``nearest`` (the sensorimotor inverse) is offered.
+
+The groups' points live in flat arrays (each group a block of rows: its scanned
+coordinates in float32, then |p|^2), so that where the kernels are compiled one call
+answers a query: the groups' bounds, their order, the scans, the candidates and the
+exact choice (``_grouped_nearest``), without Python between the groups.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from ..compiled import compiled_in_use, kernels
-from .nn_index import _EPS32, _REL, StoredPoints
+from ..compiled import compiled_in_use, kernel, kernels
+from .nn_index import _EPS32, _REL, StoredPoints, _filter_min, _keep_least, _sqdist_one
 
 
 class _Group:
-    """The points of one pattern: their ids, and the filter's copy of the coordinates the
-    pattern does not fix (``scanned``; float32, one row per coordinate, and |p|^2)."""
+    """One pattern: the coordinates it does not fix (``scanned``), how many points it holds
+    and room for how many (its block of the index's flat arrays)."""
 
-    def __init__(self, scanned: np.ndarray):
+    def __init__(self, number: int, scanned: np.ndarray, capacity: int):
+        self.number = number
         self.scanned = scanned
-        self.ids = np.empty(64, dtype=np.intp)
-        self.pt = np.empty((len(scanned), 64), dtype=np.float32)
-        self.sq = np.empty(64, dtype=np.float32)
-        self.approx = np.empty(64, dtype=np.float32)     # the compiled scan's scratch
         self.n = 0
-
-    def add(self, i: int, x: np.ndarray) -> None:
-        n = self.n
-        if n == self.ids.shape[0]:
-            self.ids = np.concatenate([self.ids, np.empty_like(self.ids)])
-            self.pt = np.concatenate([self.pt, np.empty_like(self.pt)], axis=1)
-            self.sq = np.concatenate([self.sq, np.empty_like(self.sq)])
-            self.approx = np.empty_like(self.sq)
-        x32 = x[self.scanned].astype(np.float32)
-        self.ids[n] = i
-        self.pt[:, n] = x32
-        self.sq[n] = x32 @ x32
-        self.n = n + 1
+        self.capacity = capacity
 
 
 class GroupedIndex(StoredPoints):
@@ -70,78 +60,208 @@ class GroupedIndex(StoredPoints):
         self.discrete = np.array(discrete, dtype=np.intp)
         self.blocks = [np.array(block, dtype=np.intp) for block in blocks if block]
         self.continuous = np.array([j for j in range(dim) if j not in set(discrete)], dtype=np.intp)
+        self._continuous = self.continuous.astype(np.int64)
         self._reference: list[np.ndarray] | None = None      # each block's values at rest
         self._sq_max = 0.0                      # max |p_continuous|^2, for the margin
         self._groups: dict[bytes, _Group] = {}
         self._order: list[_Group] = []
-        # compiled (by default where the kernels are): each group's filter and the exact
-        # choice run as kernels (hacob_mj.agent.nn_index), with twice the margin for the
-        # filter's other order of its float32 sums
-        self._compiled_exact = compiled_in_use("hacob_mj.agent.nn_index") if compiled is None else bool(compiled)
+        # compiled (by default where the kernels are): a query is one kernel call, whose
+        # filter has twice the margin for its other order of the float32 sums
+        self._compiled_exact = compiled_in_use(__name__) if compiled is None else bool(compiled)
         self._values = np.empty((0, dim))      # per group: its values at its fixed coordinates, else 0
         self._fixed = np.empty((0, dim))       # per group: 1 at its fixed coordinates, else 0
+        # the flat arrays: group g's float32 rows at store[rows_at[g]:] ((scanned + 1) x
+        # its capacity), its ids and the scan's scratch at ids[slots_at[g]:] (its capacity)
+        self._scan = np.empty(0, dtype=np.int64)          # the groups' scanned coordinates, in turn
+        self._scan_at = np.zeros(1, dtype=np.int64)
+        self._capacity = np.empty(0, dtype=np.int64)
+        self._count = np.empty(0, dtype=np.int64)
+        self._rows_at = np.empty(0, dtype=np.int64)
+        self._slots_at = np.empty(0, dtype=np.int64)
+        self._store = np.empty(0, dtype=np.float32)
+        self._ids = np.empty(0, dtype=np.int64)
+        self._approx = np.empty(0, dtype=np.float32)
+        self._xs = np.empty(dim)
+        self._out = np.empty(64, dtype=np.int64)         # the tied ids (grown when more tie)
+        self._result = np.empty(2)             # the least distance, how many points were scanned
 
     def add(self, x) -> int:
         x, n = self._append(x)
         if self._reference is None:
             self._reference = [x[block] + 0.0 for block in self.blocks]
         x0 = x + 0.0                            # + 0.0: -0.0 and 0.0 are one pattern
-        at_rest = [bool((x0[block] == ref).all()) for block, ref in zip(self.blocks, self._reference)]
-        key = x0[self.discrete].tobytes() + bytes(at_rest)
+        key = x0[self.discrete].tobytes() + bytes(bool((x0[block] == ref).all())
+                                                  for block, ref in zip(self.blocks, self._reference))
         group = self._groups.get(key)
         if group is None:
-            fixed = np.concatenate([self.discrete, *(b for b, rest in zip(self.blocks, at_rest) if rest)])
-            scanned = np.setdiff1d(np.arange(self.dim), fixed).astype(np.intp)
-            group = self._groups[key] = _Group(scanned)
-            self._order.append(group)
-            mask = np.zeros((1, self.dim))
-            mask[0, fixed] = 1.0
-            self._fixed = np.concatenate([self._fixed, mask])
-            self._values = np.concatenate([self._values, x0 * mask])
-        group.add(n, x)
+            group = self._new_group(key, x0)
+        g = group.number
+        if group.n == group.capacity:
+            self._grow(g)
+        i, r = group.n, len(group.scanned)
+        at, cap = int(self._rows_at[g]), group.capacity
+        x32 = x[group.scanned].astype(np.float32)
+        self._store[at + i: at + r * cap: cap] = x32
+        self._store[at + r * cap + i] = x32 @ x32
+        self._ids[self._slots_at[g] + i] = n
+        group.n = i + 1
+        self._count[g] = i + 1
         xc = x[self.continuous]
         sq = float(xc @ xc)
         if sq > self._sq_max:
             self._sq_max = sq
         return n
 
+    def _new_group(self, key: bytes, x0: np.ndarray) -> _Group:
+        at_rest = key[len(self.discrete) * 8:]
+        fixed = np.concatenate([self.discrete, *(b for b, rest in zip(self.blocks, at_rest) if rest)])
+        scanned = np.setdiff1d(np.arange(self.dim), fixed).astype(np.intp)
+        group = self._groups[key] = _Group(len(self._order), scanned, 0)
+        self._order.append(group)
+        mask = np.zeros((1, self.dim))
+        mask[0, fixed] = 1.0
+        self._fixed = np.concatenate([self._fixed, mask])
+        self._values = np.concatenate([self._values, x0 * mask])
+        self._scan = np.concatenate([self._scan, scanned])
+        self._scan_at = np.append(self._scan_at, len(self._scan))
+        self._capacity = np.append(self._capacity, 0)
+        self._count = np.append(self._count, 0)
+        return group
+
+    def _grow(self, g: int) -> None:
+        """Room for twice group g's points (at least 64): the flat arrays laid out again,
+        every group's points copied to its new place, one array at a time (the old one
+        freed before the next is made)."""
+        capacity = self._capacity.copy()
+        capacity[g] = max(64, 2 * capacity[g])
+        rows = np.diff(self._scan_at) + 1
+        rows_at = np.concatenate([[0], np.cumsum(rows * capacity)[:-1]]).astype(np.int64)
+        slots_at = np.concatenate([[0], np.cumsum(capacity)[:-1]]).astype(np.int64)
+        self._approx = None                              # scratch: none of it is kept
+        store = np.empty(int((rows * capacity).sum()), dtype=np.float32)
+        for h, group in enumerate(self._order[:len(self._rows_at)]):     # the new group: nothing yet
+            n, old, new = group.n, int(self._capacity[h]), int(capacity[h])
+            block = self._store[self._rows_at[h]: self._rows_at[h] + rows[h] * old].reshape(rows[h], old)
+            store[rows_at[h]: rows_at[h] + rows[h] * new].reshape(rows[h], new)[:, :n] = block[:, :n]
+        self._store = store
+        ids = np.empty(int(capacity.sum()), dtype=np.int64)
+        for h, group in enumerate(self._order[:len(self._slots_at)]):
+            ids[slots_at[h]: slots_at[h] + group.n] = self._ids[self._slots_at[h]: self._slots_at[h] + group.n]
+        self._ids = ids
+        self._approx = np.empty(len(ids), dtype=np.float32)
+        self._capacity, self._rows_at, self._slots_at = capacity, rows_at, slots_at
+        self._order[g].capacity = int(capacity[g])
+
+    def _block(self, g: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Group g's scanned coordinates (rows x capacity, float32), |p|^2 and ids: views."""
+        r, cap, at, slot = len(self._order[g].scanned), int(self._capacity[g]), int(self._rows_at[g]), int(self._slots_at[g])
+        return (self._store[at: at + r * cap].reshape(r, cap), self._store[at + r * cap: at + (r + 1) * cap],
+                self._ids[slot: slot + cap])
+
+    def nearest(self, x) -> tuple[np.ndarray, float]:
+        if not self._compiled_exact or self._n == 0:
+            return super().nearest(x)
+        x = np.asarray(x, dtype=float)
+        while True:
+            count = kernels(__name__)._grouped_nearest(
+                x, self._p, self._continuous, self._fixed, self._values, self._store, self._rows_at,
+                self._slots_at, self._capacity, self._count, self._scan, self._scan_at, self._ids, self._approx,
+                self._sq_max, self._xs, self._out, self._result)
+            if count >= 0:
+                return self._out[:count].astype(np.intp), float(self._result[0])
+            self._out = np.empty(2 * len(self._out), dtype=np.int64)
+
     def _candidates(self, x: np.ndarray, k: int = 1) -> np.ndarray:
         """Ids whose approximate squared distance is within a safe margin of the minimum
-        (``nearest``'s candidates: only k = 1)."""
+        (``nearest``'s candidates: only k = 1), by numpy: where nothing is compiled."""
         if k != 1:
             raise ValueError("the grouped index answers only the nearest (k = 1)")
         xc = x[self.continuous]
         # the float32 error of any group's scan, as in ExactIndex._filter (a group scans
         # some of the continuous coordinates); 8x that as margin
-        factor = 16.0 if self._compiled_exact else 8.0
-        bound = factor * (len(self.continuous) + 7) * _EPS32 * (np.sqrt(self._sq_max) + np.sqrt(float(xc @ xc))) ** 2
+        bound = 8.0 * (len(self.continuous) + 7) * _EPS32 * (np.sqrt(self._sq_max) + np.sqrt(float(xc @ xc))) ** 2
         diff = (x - self._values) * self._fixed
         lower = np.add.reduce(diff * diff, axis=1)          # c_g: no point of g is nearer
         best = np.inf                                        # the least full distance, estimated
         scanned = []
-        fast = kernels("hacob_mj.agent.nn_index") if self._compiled_exact else None
         for g in np.argsort(lower, kind="stable"):
             c = float(lower[g])
             if c > best + 2.0 * bound + _REL * best:
                 break                                        # this group and the rest are farther
             group = self._order[g]
+            pt, sq, ids = self._block(g)
             xs = x[group.scanned]
-            k = group.n
-            if self._compiled_exact:
-                low = fast._filter_min(group.pt, group.sq, k, xs, group.approx)
-                approx = group.approx[:k]
-            else:
-                approx = np.einsum("j,ji->i", xs.astype(np.float32), group.pt[:, :k])   # |p|^2 - 2 p.x
-                approx *= -2.0
-                approx += group.sq[:k]
-                low = approx.min()
+            approx = np.einsum("j,ji->i", xs.astype(np.float32), pt[:, :group.n])   # |p|^2 - 2 p.x
+            approx *= -2.0
+            approx += sq[:group.n]
+            low = approx.min()
             offset = float(xs @ xs) + c
             m = float(low) + offset
             if m < best:
                 best = m
-            scanned.append((group, approx, offset, low))
+            scanned.append((ids[:group.n], approx, offset, low))
         limit = best + 2.0 * bound + _REL * max(best, 0.0)
         # a group whose least value is above its limit has no candidate (the same float32
         # comparison as the array's): no pass over it
-        return np.concatenate([group.ids[: group.n][approx <= limit - offset]
-                               for group, approx, offset, low in scanned if low <= limit - offset])
+        return np.concatenate([ids[approx <= limit - offset] for ids, approx, offset, low in scanned
+                               if low <= limit - offset])
+
+
+@kernel("i8(f8[::1], f8[:, ::1], i8[::1], f8[:, ::1], f8[:, ::1], f4[::1], i8[::1], i8[::1], i8[::1], i8[::1], "
+        "i8[::1], i8[::1], i8[::1], f4[::1], f8, f8[::1], i8[::1], f8[::1])")
+def _grouped_nearest(x, p, continuous, fixed, values, store, rows_at, slots_at, capacity, count, scan, scan_at,
+                     ids, approx, sq_max, xs, out, dmin) -> int:
+    """``GroupedIndex.nearest`` in one call: every id at the exact minimum of ``sqdist`` to
+    x, ascending, into out; that minimum into dmin[0], how many points the groups scanned
+    held into dmin[1]. Returns how many ids, or -1 when more tie than out holds. The groups in
+    increasing bound c_g, each scanned (``_filter_min``) until c_g passes the least
+    distance estimated so far; then the candidates of the scanned groups within the margin
+    of that least distance, offered by exact distance."""
+    G, dim = count.shape[0], x.shape[0]
+    xx = 0.0
+    for j in continuous:
+        xx += x[j] * x[j]
+    bound = 16.0 * (continuous.shape[0] + 7) * _EPS32 * (np.sqrt(sq_max) + np.sqrt(xx)) ** 2
+    lower = np.empty(G)
+    for g in range(G):
+        s = 0.0
+        for j in range(dim):
+            d = (x[j] - values[g, j]) * fixed[g, j]
+            s += d * d
+        lower[g] = s
+    order = np.argsort(lower, kind="mergesort")
+    lows, offsets, seen = np.empty(G), np.empty(G), np.empty(G, dtype=np.int64)
+    best, m, held = np.inf, 0, 0
+    for t in range(G):
+        g = order[t]
+        c = lower[g]
+        if c > best + 2.0 * bound + _REL * best:
+            break                                        # this group and the rest are farther
+        a, r, cap, at = scan_at[g], scan_at[g + 1] - scan_at[g], capacity[g], rows_at[g]
+        xsxs = 0.0
+        for u in range(r):
+            xs[u] = x[scan[a + u]]
+            xsxs += xs[u] * xs[u]
+        low = _filter_min(store[at: at + r * cap].reshape((r, cap)), store[at + r * cap: at + (r + 1) * cap],
+                          count[g], xs[:r], approx[slots_at[g]: slots_at[g] + cap])
+        lows[m], offsets[m], seen[m] = low, xsxs + c, g
+        m += 1
+        held += count[g]
+        if low + xsxs + c < best:
+            best = low + xsxs + c
+    limit = best + 2.0 * bound + _REL * max(best, 0.0)
+    nearest, found = np.inf, 0
+    for t in range(m):
+        g, lim = seen[t], limit - offsets[t]
+        if lows[t] > lim:
+            continue
+        slot = slots_at[g]
+        for i in range(count[g]):
+            if approx[slot + i] <= lim:
+                d = _sqdist_one(p, ids[slot + i], x)
+                if d == nearest and found == out.shape[0]:
+                    return -1
+                nearest, found = _keep_least(d, ids[slot + i], nearest, found, out)
+    out[:found].sort()
+    dmin[0], dmin[1] = nearest, held
+    return found

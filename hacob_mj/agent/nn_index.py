@@ -274,7 +274,7 @@ _PRUNE = 1e-9        # a node is skipped only when its box is this much farther 
 @kernel(inline=True)
 def _sqdist_one(p: np.ndarray, i: int, x: np.ndarray) -> float:
     """``sqdist``'s number for row i of p: numpy's sum of the d squared differences (one
-    sum for d < 8, eight interleaved ones then the rest from d = 8 on)."""
+    sum for d < 8, eight interleaved ones then the rest from d = 8 on), in scalars."""
     d = x.shape[0]
     if d < 8:
         s = 0.0
@@ -282,17 +282,17 @@ def _sqdist_one(p: np.ndarray, i: int, x: np.ndarray) -> float:
             v = p[i, j] - x[j]
             s += v * v
         return s
-    r = np.empty(8)
-    for j in range(8):
-        v = p[i, j] - x[j]
-        r[j] = v * v
+    v0, v1, v2, v3 = p[i, 0] - x[0], p[i, 1] - x[1], p[i, 2] - x[2], p[i, 3] - x[3]
+    v4, v5, v6, v7 = p[i, 4] - x[4], p[i, 5] - x[5], p[i, 6] - x[6], p[i, 7] - x[7]
+    r0, r1, r2, r3, r4, r5, r6, r7 = v0 * v0, v1 * v1, v2 * v2, v3 * v3, v4 * v4, v5 * v5, v6 * v6, v7 * v7
     j = 8
     while j < d - d % 8:
-        for u in range(8):
-            v = p[i, j + u] - x[j + u]
-            r[u] += v * v
+        v0, v1, v2, v3 = p[i, j] - x[j], p[i, j + 1] - x[j + 1], p[i, j + 2] - x[j + 2], p[i, j + 3] - x[j + 3]
+        v4, v5, v6, v7 = p[i, j + 4] - x[j + 4], p[i, j + 5] - x[j + 5], p[i, j + 6] - x[j + 6], p[i, j + 7] - x[j + 7]
+        r0, r1, r2, r3 = r0 + v0 * v0, r1 + v1 * v1, r2 + v2 * v2, r3 + v3 * v3
+        r4, r5, r6, r7 = r4 + v4 * v4, r5 + v5 * v5, r6 + v6 * v6, r7 + v7 * v7
         j += 8
-    s = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]))
+    s = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
     while j < d:
         v = p[i, j] - x[j]
         s += v * v
