@@ -156,16 +156,19 @@ def test_groups_keep_differences_below_float32_resolution():
 
 @pytest.mark.parametrize("compiled", [True, False])
 def test_more_ties_than_the_answer_buffer_holds(compiled):
-    # 300 copies of one point among others: every copy is returned, in order
+    # 1 300 copies of one point among others: every copy is returned, in order (the
+    # compiled query's buffers for candidates, 1 024 at first, and answers, 64, grown)
     rng = np.random.default_rng(13)
     index = GroupedIndex(5, [4], compiled=compiled)
-    data = np.column_stack([rng.uniform(-1, 1, (900, 4)), rng.choice([-1.0, 1.0], 900)])
-    data[rng.choice(900, 300, replace=False)] = [0.5, 0.5, 0.5, 0.5, 1.0]
+    data = np.column_stack([rng.uniform(-1, 1, (3000, 4)), rng.choice([-1.0, 1.0], 3000)])
+    data[rng.choice(3000, 1300, replace=False)] = [0.5, 0.5, 0.5, 0.5, 1.0]
     for p in data:
         index.add(p)
     ids, d = index.nearest([0.5, 0.5, 0.5, 0.52, 1.0])
     want, dmin = brute_nearest(data, np.array([0.5, 0.5, 0.5, 0.52, 1.0]))
-    assert len(ids) == 300 and np.array_equal(ids, want) and d == dmin
+    assert len(ids) == 1300 and np.array_equal(ids, want) and d == dmin
+    if compiled:
+        assert len(index._out) >= 1300 and len(index._cand) >= 1300
 
 
 def test_the_compiled_query_is_its_plain_python_source():
@@ -183,7 +186,8 @@ def test_the_compiled_query_is_its_plain_python_source():
         for f in (kernels(G.__name__)._grouped_nearest, G._grouped_nearest):
             out, result = np.empty(800, dtype=np.int64), np.empty(2)
             count = f(q, index._p, index._continuous, index._fixed, index._values, index._store, index._rows_at,
-                      index._slots_at, index._capacity, index._count, index._scan, index._scan_at, index._ids,
-                      index._approx, index._sq_max, index._xs, out, result)
+                      index._slots_at, index._count, index._capacity, index._scan, index._scan_at, index._ids,
+                      index._sq_max, index._xs, index._tile, np.empty(800, dtype=np.int64), np.empty(800), out,
+                      result)
             outs.append((out[:count].tolist(), result.tolist()))
         assert outs[0] == outs[1] and outs[0][0] == brute_nearest(data, q)[0].tolist()

@@ -22,15 +22,18 @@ over all stored points. The scans are filters with the same float32 error margin
 
 The groups' points live in flat arrays (each group a block of rows: its scanned
 coordinates in float32, then |p|^2), so that where the kernels are compiled one call
-answers a query: the groups' bounds, their order, the scans, the candidates and the
-exact choice (``_grouped_nearest``), without Python between the groups.
+answers a query: the groups' bounds, their order, the scans (a tile of points at a
+time, keeping the candidates as they come), and the exact choice
+(``_grouped_nearest``), without Python between the groups.
 """
 from __future__ import annotations
 
 import numpy as np
 
 from ..compiled import compiled_in_use, kernel, kernels
-from .nn_index import _EPS32, _REL, StoredPoints, _filter_min, _keep_least, _sqdist_one
+from .nn_index import _EPS32, _REL, StoredPoints, _keep_least, _sqdist_one
+
+TILE = 64            # a group's points per vectorised pass of the compiled query
 
 
 class _Group:
@@ -80,18 +83,22 @@ class GroupedIndex(StoredPoints):
         self._slots_at = np.empty(0, dtype=np.int64)
         self._store = np.empty(0, dtype=np.float32)
         self._ids = np.empty(0, dtype=np.int64)
-        self._approx = np.empty(0, dtype=np.float32)
         self._xs = np.empty(dim)
         self._out = np.empty(64, dtype=np.int64)         # the tied ids (grown when more tie)
+        self._cand = np.empty(1024, dtype=np.int64)      # the filter's candidates (grown when more)
+        self._cand_est = np.empty(1024)
+        self._tile = np.empty(TILE, dtype=np.float32)
         self._result = np.empty(2)             # the least distance, how many points were scanned
 
     def add(self, x) -> int:
         x, n = self._append(x)
-        if self._reference is None:
-            self._reference = [x[block] + 0.0 for block in self.blocks]
+        if self._reference is None:          # as lists: a list's == is cheaper than numpy's here
+            self._reference = [(x[block] + 0.0).tolist() for block in self.blocks]
+            self._block_lists = [block.tolist() for block in self.blocks]
         x0 = x + 0.0                            # + 0.0: -0.0 and 0.0 are one pattern
-        key = x0[self.discrete].tobytes() + bytes(bool((x0[block] == ref).all())
-                                                  for block, ref in zip(self.blocks, self._reference))
+        values = x0.tolist()
+        key = x0[self.discrete].tobytes() + bytes([[values[j] for j in block] == ref
+                                                   for block, ref in zip(self._block_lists, self._reference)])
         group = self._groups.get(key)
         if group is None:
             group = self._new_group(key, x0)
@@ -137,7 +144,6 @@ class GroupedIndex(StoredPoints):
         rows = np.diff(self._scan_at) + 1
         rows_at = np.concatenate([[0], np.cumsum(rows * capacity)[:-1]]).astype(np.int64)
         slots_at = np.concatenate([[0], np.cumsum(capacity)[:-1]]).astype(np.int64)
-        self._approx = None                              # scratch: none of it is kept
         store = np.empty(int((rows * capacity).sum()), dtype=np.float32)
         for h, group in enumerate(self._order[:len(self._rows_at)]):     # the new group: nothing yet
             n, old, new = group.n, int(self._capacity[h]), int(capacity[h])
@@ -148,7 +154,6 @@ class GroupedIndex(StoredPoints):
         for h, group in enumerate(self._order[:len(self._slots_at)]):
             ids[slots_at[h]: slots_at[h] + group.n] = self._ids[self._slots_at[h]: self._slots_at[h] + group.n]
         self._ids = ids
-        self._approx = np.empty(len(ids), dtype=np.float32)
         self._capacity, self._rows_at, self._slots_at = capacity, rows_at, slots_at
         self._order[g].capacity = int(capacity[g])
 
@@ -165,11 +170,15 @@ class GroupedIndex(StoredPoints):
         while True:
             count = kernels(__name__)._grouped_nearest(
                 x, self._p, self._continuous, self._fixed, self._values, self._store, self._rows_at,
-                self._slots_at, self._capacity, self._count, self._scan, self._scan_at, self._ids, self._approx,
-                self._sq_max, self._xs, self._out, self._result)
+                self._slots_at, self._count, self._capacity, self._scan, self._scan_at, self._ids, self._sq_max,
+                self._xs, self._tile, self._cand, self._cand_est, self._out, self._result)
             if count >= 0:
                 return self._out[:count].astype(np.intp), float(self._result[0])
-            self._out = np.empty(2 * len(self._out), dtype=np.int64)
+            if count == -1:
+                self._out = np.empty(2 * len(self._out), dtype=np.int64)
+            else:
+                self._cand = np.empty(2 * len(self._cand), dtype=np.int64)
+                self._cand_est = np.empty(len(self._cand))
 
     def _candidates(self, x: np.ndarray, k: int = 1) -> np.ndarray:
         """Ids whose approximate squared distance is within a safe margin of the minimum
@@ -208,15 +217,19 @@ class GroupedIndex(StoredPoints):
 
 
 @kernel("i8(f8[::1], f8[:, ::1], i8[::1], f8[:, ::1], f8[:, ::1], f4[::1], i8[::1], i8[::1], i8[::1], i8[::1], "
-        "i8[::1], i8[::1], i8[::1], f4[::1], f8, f8[::1], i8[::1], f8[::1])")
-def _grouped_nearest(x, p, continuous, fixed, values, store, rows_at, slots_at, capacity, count, scan, scan_at,
-                     ids, approx, sq_max, xs, out, dmin) -> int:
+        "i8[::1], i8[::1], i8[::1], f8, f8[::1], f4[::1], i8[::1], f8[::1], i8[::1], f8[::1])")
+def _grouped_nearest(x, p, continuous, fixed, values, store, rows_at, slots_at, count, capacity, scan, scan_at,
+                     ids, sq_max, xs, tile, cand, est, out, result) -> int:
     """``GroupedIndex.nearest`` in one call: every id at the exact minimum of ``sqdist`` to
-    x, ascending, into out; that minimum into dmin[0], how many points the groups scanned
-    held into dmin[1]. Returns how many ids, or -1 when more tie than out holds. The groups in
-    increasing bound c_g, each scanned (``_filter_min``) until c_g passes the least
-    distance estimated so far; then the candidates of the scanned groups within the margin
-    of that least distance, offered by exact distance."""
+    x, ascending, into out; that minimum into result[0], how many points the groups scanned
+    held into result[1]. Returns how many ids; -1 when more tie than out holds, -2 when
+    the filter keeps more than cand holds.
+
+    The groups in increasing bound c_g until c_g passes the least distance estimated so
+    far; each group's float32 values a tile at a time (``_group_tile``), those within the
+    margin of that least estimate kept as candidates with their estimates, the estimate
+    lowered as they come; then the candidates within the margin of the last estimate,
+    offered by exact distance."""
     G, dim = count.shape[0], x.shape[0]
     xx = 0.0
     for j in continuous:
@@ -230,38 +243,62 @@ def _grouped_nearest(x, p, continuous, fixed, values, store, rows_at, slots_at, 
             s += d * d
         lower[g] = s
     order = np.argsort(lower, kind="mergesort")
-    lows, offsets, seen = np.empty(G), np.empty(G), np.empty(G, dtype=np.int64)
-    best, m, held = np.inf, 0, 0
+    best, limit, kept, held = np.inf, np.inf, 0, 0
     for t in range(G):
         g = order[t]
         c = lower[g]
         if c > best + 2.0 * bound + _REL * best:
             break                                        # this group and the rest are farther
-        a, r, cap, at = scan_at[g], scan_at[g + 1] - scan_at[g], capacity[g], rows_at[g]
-        xsxs = 0.0
+        a, r = scan_at[g], scan_at[g + 1] - scan_at[g]
+        offset = c
         for u in range(r):
-            xs[u] = x[scan[a + u]]
-            xsxs += xs[u] * xs[u]
-        low = _filter_min(store[at: at + r * cap].reshape((r, cap)), store[at + r * cap: at + (r + 1) * cap],
-                          count[g], xs[:r], approx[slots_at[g]: slots_at[g] + cap])
-        lows[m], offsets[m], seen[m] = low, xsxs + c, g
-        m += 1
-        held += count[g]
-        if low + xsxs + c < best:
-            best = low + xsxs + c
-    limit = best + 2.0 * bound + _REL * max(best, 0.0)
+            xs[u] = np.float32(-2.0) * np.float32(x[scan[a + u]])
+            offset += x[scan[a + u]] * x[scan[a + u]]
+        n, cap, at, slot = count[g], capacity[g], rows_at[g], slots_at[g]
+        held += n
+        for t0 in range(0, n, TILE):
+            m = min(TILE, n - t0)
+            if not _group_tile(store, np.uint64(at + t0), np.uint64(cap), r, np.uint64(m), xs,
+                               limit - offset, tile):
+                continue
+            for i in range(m):
+                v = np.float64(tile[i])
+                if v > limit - offset:
+                    continue
+                if kept == cand.shape[0]:
+                    return -2
+                cand[kept], est[kept] = ids[slot + t0 + i], v + offset
+                kept += 1
+                if v + offset < best:
+                    best = v + offset
+                    limit = best + 2.0 * bound + _REL * max(best, 0.0)
     nearest, found = np.inf, 0
-    for t in range(m):
-        g, lim = seen[t], limit - offsets[t]
-        if lows[t] > lim:
-            continue
-        slot = slots_at[g]
-        for i in range(count[g]):
-            if approx[slot + i] <= lim:
-                d = _sqdist_one(p, ids[slot + i], x)
-                if d == nearest and found == out.shape[0]:
-                    return -1
-                nearest, found = _keep_least(d, ids[slot + i], nearest, found, out)
+    for e in range(kept):
+        if est[e] <= limit:
+            d = _sqdist_one(p, cand[e], x)
+            if d == nearest and found == out.shape[0]:
+                return -1
+            nearest, found = _keep_least(d, cand[e], nearest, found, out)
     out[:found].sort()
-    dmin[0], dmin[1] = nearest, held
+    result[0], result[1] = nearest, held
     return found
+
+
+@kernel
+def _group_tile(store, at, cap, r, m, c, limit, tile) -> bool:
+    """tile[:m] = the float32 values |p|^2 - 2 p.x of m points of a group from its block at
+    ``at`` (rows r scanned coordinates of ``cap`` values each, then |p|^2), summed from
+    |p|^2 coordinate by coordinate (``c``: -2 x of the scanned coordinates, float32);
+    whether any is at most ``limit``. Loops the compiler vectorises."""
+    base = at + np.uint64(r) * cap
+    for i in range(m):
+        tile[i] = store[base + i]
+    for u in range(r):
+        cu = np.float32(c[u])
+        row = at + np.uint64(u) * cap
+        for i in range(m):
+            tile[i] += cu * store[row + i]
+    hit = False
+    for i in range(m):
+        hit |= np.float64(tile[i]) <= limit
+    return hit
