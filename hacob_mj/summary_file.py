@@ -23,8 +23,9 @@ left out as the behaviour curves leave it):
   binned on the same grid, per option of ``meta["spec"]["tool_options"]``, Fig. 6.
 
 ``meta``: ``format``, ``format_version``; ``made_by`` (the package version that wrote the
-summary); ``trial``: the trial file's name and its meta (version, world, condition, label,
-seed, iterations, bootstrap, configuration: the trial's identity, ``identity``); ``spec``:
+summary); ``trial``: the trial file's name and its meta (version, world and its revision,
+condition, label, seed, iterations, bootstrap, configuration: the trial's identity,
+``identity``); ``spec``:
 the bin, categories, measures, grid, module columns and names, tool options; ``late``:
 the behaviour counts of the last 20 % of iterations; ``no_box_first``: the first episode
 whose ball reached no box (the authors' box count includes "none"); ``abrupt_changes`` and
@@ -52,7 +53,8 @@ DTYPES = {"behaviour": np.uint8, "modules": np.uint8, "interests": np.float32, "
           "exploration": np.int32, "ball_cells": np.int32, "ball_counts": np.int32, "tool_cells": np.int32,
           "tool_counts": np.int32}
 # what makes two trials the same trial (a trial is a pure function of these)
-IDENTITY = ("version", "env", "dmp", "condition", "label", "seed", "iterations", "bootstrap", "config")
+IDENTITY = ("version", "env", "world_revision", "dmp", "condition", "label", "seed", "iterations", "bootstrap",
+            "config")
 
 
 @dataclass
@@ -65,9 +67,11 @@ class Summary:
 
 
 def identity(trial_meta: dict) -> str:
-    """The trial's identity as canonical JSON (an absent label is the condition)."""
+    """The trial's identity as canonical JSON (an absent label is the condition, an absent
+    world revision 1: trials record their world's revision only from 2 on)."""
     meta = dict(trial_meta)
     meta.setdefault("label", meta.get("condition"))
+    meta.setdefault("world_revision", 1)
     return json.dumps({k: meta.get(k) for k in IDENTITY}, sort_keys=True)
 
 

@@ -5,7 +5,7 @@ import shutil
 import numpy as np
 import pytest
 
-from hacob_mj import cli
+from hacob_mj import cli, trial_log
 from hacob_mj.analysis.report import analyze
 from hacob_mj.analysis.synthetic import synthetic_log, waves_codes
 
@@ -98,6 +98,18 @@ def test_different_lengths_are_refused_naming_the_files(tmp_path):
     with pytest.raises(ValueError, match=r"different lengths.*\n.*H-RMB/trial-0000.npz"):
         analyze(tmp_path)
     assert cli.main(["analyze", str(tmp_path)]) == 2
+
+
+def test_trials_of_two_revisions_of_their_world_are_refused_naming_the_files(tmp_path):
+    # one world whose bytes changed on purpose (a raised revision): its old trials and its
+    # new ones are not one study
+    write_suite(tmp_path, ("H-RMB", "F-RGB"), seeds=(0,), n=2100)
+    path = tmp_path / "F-RGB" / "trial-0000.npz"
+    log = trial_log.load(path)
+    log.meta["world_revision"] = 2
+    log.save(path)
+    with pytest.raises(ValueError, match=r"different revisions of their world.*\n  1: .*H-RMB/trial-0000.npz\n  2: .*F-RGB"):
+        analyze(tmp_path)
 
 
 def test_bad_files_are_reported_by_name(tmp_path, capsys):

@@ -11,6 +11,7 @@ import pytest
 from hacob_mj import THREAD_VARS
 from hacob_mj import trial_log
 from hacob_mj.trial_summary import write_summary
+from hacob_mj.experiment import plan as P
 from hacob_mj.experiment import suite as S
 from hacob_mj.experiment.lock import exclusive_lock
 from hacob_mj.experiment.plan import inspect_trial, plan
@@ -39,7 +40,8 @@ def fake_trial(task, on_progress):
         tool_iteration=np.arange(2), tool_goal=np.zeros((2, 2)), tool_choice=np.array([3, 6]),
         meta={"env": task.world, "condition": task.condition, "seed": task.seed,
               "iterations": task.iterations, "bootstrap": task.config["bootstrap"],
-              "config": task.config, **({"label": task.label} if task.label != task.condition else {})})
+              "config": task.config, **({"label": task.label} if task.label != task.condition else {}),
+              **({"world_revision": task.revision} if task.revision != 1 else {})})
 
 
 FAKE = f"{fake_trial.__module__}:fake_trial"
@@ -429,3 +431,17 @@ def test_cli_skip_summarized_needs_no_report(tmp_path, capsys):
     assert main(["run", "smoke", "--out", str(tmp_path / "out"), "--skip-summarized", str(tmp_path)]) == 2
     assert "--skip-summarized needs --no-report" in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
+
+
+def test_a_trial_of_another_revision_of_its_world_is_another_trial(tmp_path, monkeypatch):
+    # a world whose bytes changed on purpose raises its revision: what was made on the old
+    # one is refused by a rerun and by a resumed study, not taken as up to date
+    out = tmp_path / "run"
+    run(make_suite(seeds=(0,)), out)
+    monkeypatch.setattr(P, "planned_revision", lambda world: 2)
+    with pytest.raises(ValueError, match="its world_revision is 1, planned 2"):
+        run(make_suite(seeds=(0,)), out)
+    with pytest.raises(ValueError, match="its world_revision is 1, planned 2"):
+        run(make_suite(seeds=(0,)), tmp_path / "fresh", summarised_in=[out])
+    outcome = run(make_suite(seeds=(0,)), tmp_path / "new")
+    assert outcome.ok and trial_log.read_meta(tmp_path / "new" / "A" / "trial-0.npz")["world_revision"] == 2

@@ -7,7 +7,7 @@ import shutil
 import numpy as np
 import pytest
 
-from hacob_mj import cli
+from hacob_mj import cli, trial_log
 from hacob_mj import summary_file as sfile
 from hacob_mj.analysis.synthetic import synthetic_log, waves_codes
 from hacob_mj.analysis.trial_measures import from_summary, load_summaries
@@ -300,3 +300,25 @@ def test_label_seed_is_the_layouts_inverse():
     for bad in ("trial-3.npz", "a/b/trial-3.npz", "F-RGB/trial-x.npz", "F-RGB/run-3.npz"):
         with pytest.raises(ValueError, match="not a suite's layout"):
             label_seed(bad)
+
+
+def test_a_trial_identity_includes_its_world_revision():
+    # absent (every trial made before revisions were recorded, and revision 1 since): 1
+    meta = {"version": "0.1.0", "env": "planar_tools", "condition": "F-RGB", "seed": 0, "iterations": 10,
+            "bootstrap": 100, "config": {}}
+    assert sfile.identity(meta) == sfile.identity({**meta, "world_revision": 1})
+    assert sfile.identity(meta) != sfile.identity({**meta, "world_revision": 2})
+
+
+def test_summarize_refuses_to_take_an_old_revisions_summary_for_the_new_trial(tmp_path, capsys):
+    # the same trial on revision 2 of its world: not "already up to date", and not put in
+    # place of the old one without --overwrite
+    trials = write_trials(tmp_path / "trials", conditions=("H-RMB",), seeds=(0,), n=N)
+    out = tmp_path / "results"
+    summarize(trials, out, progress=False)
+    path = trials / "H-RMB" / "trial-0.npz"
+    log = trial_log.load(path)
+    log.meta["world_revision"] = 2
+    log.save(path)
+    assert cli.main(["summarize", str(trials), "--out", str(out), "--no-progress"]) == 2
+    assert "H-RMB/trial-0.summary.npz summarises another trial" in capsys.readouterr().err

@@ -169,3 +169,18 @@ def test_an_unstable_episode_names_where_it_happened_and_its_motor_vector():
         hacob_mj.run_trial(world, "H-P-AMB", 30, 4)
     vector = str(err.value).split("its motor vector: ")[1]
     assert np.array(eval(vector)).tobytes() == seen[6].tobytes()     # the exact bits, reproducible
+
+
+def test_a_world_past_its_first_revision_is_recorded_in_the_trial():
+    # revision 1 (every shipped world now) is recorded by its absence, so that trial files
+    # and summaries made before revisions were kept stay those trials; from 2 on, the meta
+    # says it, and the same trial on the two revisions differs only there
+    import dataclasses
+    world = envs.load(KIN)
+    first = hacob_mj.run_trial(world, "F-RmB", 50, 3).log
+    assert world.spec.revision == 1 and "world_revision" not in first.meta
+    world.spec = dataclasses.replace(world.spec, revision=2)
+    second = hacob_mj.run_trial(world, "F-RmB", 50, 3).log
+    assert second.meta == {**first.meta, "world_revision": 2} and np.array_equal(second.s, first.s)
+    with pytest.raises(ValueError, match="revision must be an integer >= 1"):
+        dataclasses.replace(world.spec, revision=0)

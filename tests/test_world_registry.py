@@ -178,10 +178,18 @@ def entry(**fields):
     ({"gym": (envs.GymEnv("mine/X-v0", "episode"), envs.GymEnv("mine/X-v0", "episode"))}, ValueError,
      "given twice"),
     ({"gym": ("mine/X-v0",)}, ValueError, "gym takes GymEnv values"),
+    ({"revision": 0}, ValueError, "world 'my_world': revision must be an integer >= 1; got 0"),
+    ({"revision": 1.5}, ValueError, "revision must be an integer >= 1; got 1.5"),
 ])
 def test_a_bad_entry_is_refused_naming_the_problem(fields, error, match):
     with pytest.raises(error, match=match):
         entry(**fields)
+
+
+def test_an_entry_gives_its_revision_to_its_spec_in_every_dmp_set():
+    assert entry().build_spec().revision == 1
+    assert {entry(revision=3).build_spec(dmp=d).revision for d in DMP_SETS} == {3}
+    assert all(e.revision == 1 for e in envs.BUILTIN)      # every shipped world as first recorded
 
 
 def test_bad_gym_ids_are_refused():

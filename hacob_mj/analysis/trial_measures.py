@@ -66,6 +66,11 @@ class TrialSummary:
         """The DMP parameter set of the trial's world (None: recorded before the sets existed)."""
         return self.summary.meta["trial"].get("dmp")
 
+    @property
+    def world_revision(self) -> int:
+        """The revision of the trial's world (absent from its meta: 1)."""
+        return int(self.summary.meta["trial"].get("world_revision", 1))
+
 
 def from_summary(summary: sfile.Summary, path: Path, source: Path) -> TrialSummary:
     """The measures of one trial, from its summary alone (the waves verdict and abrupt
@@ -152,8 +157,8 @@ def load_summaries(files: list[Path], skip_bad: bool = False) -> tuple[list[Tria
 
 
 def check_comparable(summaries: list[TrialSummary]) -> None:
-    """Refuse trials of different lengths or worlds, naming them."""
-    for attr, what in (("n", "lengths (episodes)"), ("env", "worlds")):
+    """Refuse trials of different lengths, worlds or revisions of a world, naming them."""
+    for attr, what in (("n", "lengths (episodes)"), ("env", "worlds"), ("world_revision", "revisions of their world")):
         groups: dict = {}
         for s in summaries:
             groups.setdefault(getattr(s, attr), []).append(str(s.path))

@@ -90,7 +90,9 @@ class WorldEntry:
     - ``dm_task``: ``dm_task(spec=, xml_path=, **kwargs)`` returns its
       ``dm_control.rl.control.Environment`` on its spec (the default set's), or an import
       path; None: no task;
-    - ``gym``: its Gymnasium ids; a "steps" one needs the dm_control task.
+    - ``gym``: its Gymnasium ids; a "steps" one needs the dm_control task;
+    - ``revision``: its physics' and rules' version (``WorldSpec.revision``), raised with any
+      change that changes an outcome's bytes (docs/extending.md#changing-a-world).
     """
 
     name: str
@@ -103,12 +105,15 @@ class WorldEntry:
     dm_task: Callable[..., Any] | str | None = None
     dm_task_description: str = ""
     gym: tuple[GymEnv, ...] = ()
+    revision: int = 1
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not _NAME.match(self.name):
             raise ValueError(f"a world's name must be letters, digits, '_' or '-' (a ':' makes an import "
                              f"path); got {self.name!r}")
         where = f"world {self.name!r}"
+        if not isinstance(self.revision, int) or isinstance(self.revision, bool) or self.revision < 1:
+            raise ValueError(f"{where}: revision must be an integer >= 1; got {self.revision!r}")
         object.__setattr__(self, "tags", tuple(self.tags))
         unknown = [t for t in self.tags if t not in TAGS]
         if unknown:
@@ -162,7 +167,8 @@ class WorldEntry:
         return factory(spec=self.build_spec(name, dmp), **self.options, **given)
 
     def build_spec(self, name: str | None = None, dmp: str = DEFAULT_DMP) -> WorldSpec:
-        return _factory(self.spec, f"world {self.name!r}: spec")(name or self.name, dmp)
+        spec = _factory(self.spec, f"world {self.name!r}: spec")(name or self.name, dmp)
+        return spec if self.revision == spec.revision else dataclasses.replace(spec, revision=self.revision)
 
     def environment(self, **kwargs):
         """Its dm_control ``Environment`` (keyword arguments go to the task's factory)."""
@@ -193,7 +199,8 @@ def _origin(value):
 def _same(a: WorldEntry, b: WorldEntry) -> bool:
     """Whether ``b`` is ``a`` again (the same module imported or run twice)."""
     keys = lambda e: (e.name, e.description, e.tags, _origin(e.world), _origin(e.spec), str(e.mjcf),
-                      repr(sorted(e.options.items())), _origin(e.dm_task), e.dm_task_description, e.gym)
+                      repr(sorted(e.options.items())), _origin(e.dm_task), e.dm_task_description, e.gym,
+                      e.revision)
     return keys(a) == keys(b)
 
 

@@ -87,8 +87,14 @@ class WorldSpec:
     # the DMP parameter set that turns motor parameters into commands (``hacob_mj.dmp``);
     # None for a world that does not use the package's DMPs
     dmp: str | None = None
+    # which version of the world's physics and rules: raised whenever a change to the world
+    # changes any outcome's bytes, so that its trials and their summaries, recorded with
+    # it, are never taken for the same trials as before (docs/extending.md#changing-a-world)
+    revision: int = 1
 
     def __post_init__(self):
+        if not isinstance(self.revision, int) or isinstance(self.revision, bool) or self.revision < 1:
+            raise ValueError(f"world {self.name!r}: revision must be an integer >= 1; got {self.revision!r}")
         if self.layout is not None and self.layout.dim != self.sensory_dim:
             raise ValueError(f"world {self.name!r}: its outcome layout has {self.layout.dim} values, "
                              f"its sensory bounds {self.sensory_dim}")

@@ -40,6 +40,7 @@ class TrialTask:
     iterations: int
     episodes: int          # bootstrap + iterations: the rows of the trial log
     config: dict[str, Any] = field(default_factory=dict)  # the condition's full parameters
+    revision: int = 1      # the world's revision (WorldSpec.revision)
 
     @property
     def relpath(self) -> str:
@@ -52,10 +53,18 @@ def planned_config(condition: str, overrides: dict) -> dict:
     return make_condition(condition, dict(overrides)).as_dict()
 
 
-def plan(suite: Suite, config_of: Callable[[str, dict], dict] = planned_config) -> list[TrialTask]:
+def planned_revision(world: str) -> int:
+    """The revision of the world its trials will record."""
+    from ..envs import spec
+    return spec(world).revision
+
+
+def plan(suite: Suite, config_of: Callable[[str, dict], dict] = planned_config,
+         revision_of: Callable[[str], int] | None = None) -> list[TrialTask]:
     """Every (condition, seed) trial of the suite, seed-major so that a partial run has
     trials of every condition."""
     configs = {c.label: config_of(c.name, c.overrides) for c in suite.conditions}
+    revision = (revision_of or planned_revision)(suite.world)
     tasks = []
     for seed in suite.seeds:
         for c in suite.conditions:
@@ -63,7 +72,8 @@ def plan(suite: Suite, config_of: Callable[[str, dict], dict] = planned_config) 
             bootstrap = int(config.get("bootstrap", 0))
             tasks.append(TrialTask(label=c.label, condition=c.name, overrides=dict(c.overrides),
                                    world=suite.world, seed=seed, iterations=suite.iterations,
-                                   episodes=bootstrap + suite.iterations, config=config))
+                                   episodes=bootstrap + suite.iterations, config=config,
+                                   revision=revision))
     return tasks
 
 
@@ -73,10 +83,11 @@ def _canonical(obj) -> str:
 
 def _mismatch(meta: dict, task: TrialTask) -> str:
     """How a trial's meta differs from the planned trial's ('' if it is that trial)."""
-    planned = {"env": task.world, "condition": task.condition, "label": task.label,
-               "seed": task.seed, "iterations": task.iterations, "config": task.config}
+    planned = {"env": task.world, "world_revision": task.revision, "condition": task.condition,
+               "label": task.label, "seed": task.seed, "iterations": task.iterations, "config": task.config}
+    absent = {"label": meta.get("condition"), "world_revision": 1}
     for key, want in planned.items():
-        have = meta.get(key, meta.get("condition")) if key == "label" else meta.get(key)
+        have = meta.get(key, absent.get(key))
         if _canonical(have) != _canonical(want):
             return f"its {key} is {_canonical(have)[:200]}, planned {_canonical(want)[:200]}"
     return ""

@@ -139,6 +139,8 @@ def run_trial(env, condition, iterations: int, seed: int, overrides: dict | None
             "modules": [int(x) for x in numbers],
         },
     )
+    if spec.revision != 1:          # absent: 1 (every trial made before revisions were kept)
+        log.meta["world_revision"] = spec.revision
     return Trial(log=log, wall_time_s=wall)
 
 
