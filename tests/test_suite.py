@@ -436,12 +436,13 @@ def test_cli_skip_summarized_needs_no_report(tmp_path, capsys):
 def test_a_trial_of_another_revision_of_its_world_is_another_trial(tmp_path, monkeypatch):
     # a world whose bytes changed on purpose raises its revision: what was made on the old
     # one is refused by a rerun and by a resumed study, not taken as up to date
+    one = make_suite(conditions=(("A", "H-RMB", {}),), seeds=(0,))
     out = tmp_path / "run"
-    run(make_suite(seeds=(0,)), out)
+    run(one, out, workers=1)
     monkeypatch.setattr(P, "planned_revision", lambda world: 2)
     with pytest.raises(ValueError, match="its world_revision is 1, planned 2"):
-        run(make_suite(seeds=(0,)), out)
+        run(one, out, workers=1)
     with pytest.raises(ValueError, match="its world_revision is 1, planned 2"):
-        run(make_suite(seeds=(0,)), tmp_path / "fresh", summarised_in=[out])
-    outcome = run(make_suite(seeds=(0,)), tmp_path / "new")
-    assert outcome.ok and trial_log.read_meta(tmp_path / "new" / "A" / "trial-0.npz")["world_revision"] == 2
+        run(one, tmp_path / "fresh", workers=1, summarised_in=[out])
+    assert run(one, tmp_path / "new", workers=1).ok
+    assert trial_log.read_meta(tmp_path / "new" / "A" / "trial-0.npz")["world_revision"] == 2
