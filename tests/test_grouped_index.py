@@ -187,7 +187,6 @@ def test_the_compiled_query_is_its_plain_python_source():
             out, result = np.empty(800, dtype=np.int64), np.empty(2)
             count = f(q, index._p, index._continuous, index._fixed, index._values, index._store, index._rows_at,
                       index._slots_at, index._count, index._capacity, index._scan, index._scan_at, index._ids,
-                      index._sq_max, index._xs, index._tile, np.empty(800, dtype=np.int64), np.empty(800), out,
-                      result)
+                      index._sq_max, index._tile, np.empty(800, dtype=np.int64), np.empty(800), out, result)
             outs.append((out[:count].tolist(), result.tolist()))
         assert outs[0] == outs[1] and outs[0][0] == brute_nearest(data, q)[0].tolist()

@@ -31,9 +31,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..compiled import compiled_in_use, kernel, kernels
-from .nn_index import _EPS32, _REL, StoredPoints, _keep_least, _sqdist_one
-
-TILE = 64            # a group's points per vectorised pass of the compiled query
+from .nn_index import _EPS32, _REL, SCAN_TILE, StoredPoints, _keep_least, _scan_tile, _sqdist_one
 
 
 class _Group:
@@ -83,11 +81,10 @@ class GroupedIndex(StoredPoints):
         self._slots_at = np.empty(0, dtype=np.int64)
         self._store = np.empty(0, dtype=np.float32)
         self._ids = np.empty(0, dtype=np.int64)
-        self._xs = np.empty(dim)
         self._out = np.empty(64, dtype=np.int64)         # the tied ids (grown when more tie)
         self._cand = np.empty(1024, dtype=np.int64)      # the filter's candidates (grown when more)
         self._cand_est = np.empty(1024)
-        self._tile = np.empty(TILE, dtype=np.float32)
+        self._tile = np.empty(SCAN_TILE, dtype=np.float32)
         self._result = np.empty(2)             # the least distance, how many points were scanned
 
     def add(self, x) -> int:
@@ -171,7 +168,7 @@ class GroupedIndex(StoredPoints):
             count = kernels(__name__)._grouped_nearest(
                 x, self._p, self._continuous, self._fixed, self._values, self._store, self._rows_at,
                 self._slots_at, self._count, self._capacity, self._scan, self._scan_at, self._ids, self._sq_max,
-                self._xs, self._tile, self._cand, self._cand_est, self._out, self._result)
+                self._tile, self._cand, self._cand_est, self._out, self._result)
             if count >= 0:
                 return self._out[:count].astype(np.intp), float(self._result[0])
             if count == -1:
@@ -217,20 +214,21 @@ class GroupedIndex(StoredPoints):
 
 
 @kernel("i8(f8[::1], f8[:, ::1], i8[::1], f8[:, ::1], f8[:, ::1], f4[::1], i8[::1], i8[::1], i8[::1], i8[::1], "
-        "i8[::1], i8[::1], i8[::1], f8, f8[::1], f4[::1], i8[::1], f8[::1], i8[::1], f8[::1])")
+        "i8[::1], i8[::1], i8[::1], f8, f4[::1], i8[::1], f8[::1], i8[::1], f8[::1])")
 def _grouped_nearest(x, p, continuous, fixed, values, store, rows_at, slots_at, count, capacity, scan, scan_at,
-                     ids, sq_max, xs, tile, cand, est, out, result) -> int:
+                     ids, sq_max, tile, cand, est, out, result) -> int:
     """``GroupedIndex.nearest`` in one call: every id at the exact minimum of ``sqdist`` to
     x, ascending, into out; that minimum into result[0], how many points the groups scanned
     held into result[1]. Returns how many ids; -1 when more tie than out holds, -2 when
     the filter keeps more than cand holds.
 
     The groups in increasing bound c_g until c_g passes the least distance estimated so
-    far; each group's float32 values a tile at a time (``_group_tile``), those within the
+    far; each group's float32 values a tile at a time (``nn_index._scan_tile``), those within the
     margin of that least estimate kept as candidates with their estimates, the estimate
     lowered as they come; then the candidates within the margin of the last estimate,
     offered by exact distance."""
     G, dim = count.shape[0], x.shape[0]
+    coef = np.empty(dim, dtype=np.float32)       # a group's coefficients -2 x, float32
     xx = 0.0
     for j in continuous:
         xx += x[j] * x[j]
@@ -252,14 +250,14 @@ def _grouped_nearest(x, p, continuous, fixed, values, store, rows_at, slots_at, 
         a, r = scan_at[g], scan_at[g + 1] - scan_at[g]
         offset = c
         for u in range(r):
-            xs[u] = np.float32(-2.0) * np.float32(x[scan[a + u]])
+            coef[u] = np.float32(-2.0) * np.float32(x[scan[a + u]])
             offset += x[scan[a + u]] * x[scan[a + u]]
         n, cap, at, slot = count[g], capacity[g], rows_at[g], slots_at[g]
+        pt, sq = store[at: at + r * cap].reshape((r, cap)), store[at + r * cap: at + (r + 1) * cap]
         held += n
-        for t0 in range(0, n, TILE):
-            m = min(TILE, n - t0)
-            if not _group_tile(store, np.uint64(at + t0), np.uint64(cap), r, np.uint64(m), xs,
-                               limit - offset, tile):
+        for t0 in range(0, n, SCAN_TILE):
+            m = min(SCAN_TILE, n - t0)
+            if not _scan_tile(pt, sq, t0, m, coef[:r], limit - offset, tile):
                 continue
             for i in range(m):
                 v = np.float64(tile[i])
@@ -282,23 +280,3 @@ def _grouped_nearest(x, p, continuous, fixed, values, store, rows_at, slots_at, 
     out[:found].sort()
     result[0], result[1] = nearest, held
     return found
-
-
-@kernel
-def _group_tile(store, at, cap, r, m, c, limit, tile) -> bool:
-    """tile[:m] = the float32 values |p|^2 - 2 p.x of m points of a group from its block at
-    ``at`` (rows r scanned coordinates of ``cap`` values each, then |p|^2), summed from
-    |p|^2 coordinate by coordinate (``c``: -2 x of the scanned coordinates, float32);
-    whether any is at most ``limit``. Loops the compiler vectorises."""
-    base = at + np.uint64(r) * cap
-    for i in range(m):
-        tile[i] = store[base + i]
-    for u in range(r):
-        cu = np.float32(c[u])
-        row = at + np.uint64(u) * cap
-        for i in range(m):
-            tile[i] += cu * store[row + i]
-    hit = False
-    for i in range(m):
-        hit |= np.float64(tile[i]) <= limit
-    return hit

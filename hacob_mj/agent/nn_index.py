@@ -268,6 +268,7 @@ class ExactIndex(StoredPoints):
 # box test that can only visit more nodes than needed, never fewer.
 
 LEAF = 16
+SCAN_TILE = 64       # points per vectorised pass of a compiled nearest scan
 _PRUNE = 1e-9        # a node is skipped only when its box is this much farther than the k-th
 
 
@@ -500,14 +501,52 @@ def _keep_least(d, i, best, count, ids):
 @kernel("i8(f4[:, ::1], f4[::1], f8[:, ::1], i8, f8[::1], f8, f4[::1], i8[::1], f8[::1])")
 def _scan_nearest(pt, sq, p, n, x, sq_max, approx, ids, dmin) -> int:
     """Every row of p[:n] at the exact minimum of ``sqdist`` to x, ascending, into ids;
-    that minimum into dmin[0]. Returns how many."""
-    limit = _scan_margin(_filter_min(pt, sq, n, x, approx), x, sq_max)
-    best, count = np.inf, 0
-    for i in range(n):
-        if approx[i] <= limit:
-            best, count = _keep_least(_sqdist_one(p, i, x), i, best, count, ids)
-    dmin[0] = best
+    that minimum into dmin[0]. Returns how many. The filter a tile at a time
+    (``_scan_tile``): the values within the margin of the least so far are kept (ids,
+    approx: scratch as long as p) and the limit lowered as they come; then the kept ones
+    within the last limit, by exact distance."""
+    c = np.empty(x.shape[0], dtype=np.float32)
+    for j in range(x.shape[0]):
+        c[j] = np.float32(-2.0) * np.float32(x[j])
+    tile = np.empty(SCAN_TILE, dtype=np.float32)
+    best, limit, kept = np.inf, np.inf, 0
+    for t0 in range(0, n, SCAN_TILE):
+        m = min(SCAN_TILE, n - t0)
+        if not _scan_tile(pt, sq, t0, m, c, limit, tile):
+            continue
+        for i in range(m):
+            v = np.float64(tile[i])
+            if v <= limit:
+                ids[kept], approx[kept] = t0 + i, tile[i]
+                kept += 1
+                if v < best:
+                    best = v
+                    limit = _scan_margin(best, x, sq_max)
+    nearest, count = np.inf, 0
+    for e in range(kept):                    # ids[e] is read before ids[count <= e] is written
+        if np.float64(approx[e]) <= limit:
+            i = ids[e]
+            nearest, count = _keep_least(_sqdist_one(p, i, x), i, nearest, count, ids)
+    dmin[0] = nearest
     return count
+
+
+@kernel
+def _scan_tile(pt, sq, t0, m, c, limit, tile) -> bool:
+    """tile[:m] = ``_scan_filter``'s values of the points t0 .. t0 + m of (pt, sq), summed
+    in its order (c: its float32 coefficients -2 x); whether any is at most ``limit``.
+    Unsigned indices: loops the compiler vectorises."""
+    base, width = np.uint64(t0), np.uint64(m)
+    for i in range(width):
+        tile[i] = sq[base + i]
+    for j in range(c.shape[0]):
+        cj = c[j]
+        for i in range(width):
+            tile[i] += cj * pt[j, base + i]
+    hit = False
+    for i in range(width):
+        hit |= np.float64(tile[i]) <= limit
+    return hit
 
 
 @kernel("i8(f4[:, ::1], f4[::1], f8[:, ::1], i8, f8[::1], f8, i8, f4[::1], i8[::1])")
