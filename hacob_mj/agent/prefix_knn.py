@@ -227,7 +227,7 @@ def _fused(points, tiles, js, k, p_max, buffers) -> np.ndarray:
 _SUB = np.uint64(SUB)
 
 
-@kernel(fastmath=frozenset({"contract", "nnan", "ninf", "nsz"}))
+@kernel(fastmath=frozenset({"contract"}))
 def _tile_values(tiles, base, c0, c1, a, js, q, lim, values, bits) -> None:
     """For each query row r, values[r TILE + i] = the float32 value |p|^2 - 2 p.x of the
     tile's point c0 + i (the points row r sees: before js[r], all of [0, a)); bit s of
