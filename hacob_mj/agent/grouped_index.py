@@ -240,7 +240,13 @@ def _grouped_nearest(x, p, continuous, fixed, values, store, rows_at, slots_at, 
             d = (x[j] - values[g, j]) * fixed[g, j]
             s += d * d
         lower[g] = s
-    order = np.argsort(lower, kind="mergesort")
+    order = np.empty(G, dtype=np.int64)          # by lower, stably (insertion: a few groups)
+    for g in range(G):
+        at = g
+        while at > 0 and lower[order[at - 1]] > lower[g]:
+            order[at] = order[at - 1]
+            at -= 1
+        order[at] = g
     best, limit, kept, held = np.inf, np.inf, 0, 0
     for t in range(G):
         g = order[t]
