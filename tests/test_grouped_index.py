@@ -190,3 +190,13 @@ def test_the_compiled_query_is_its_plain_python_source():
                       index._sq_max, index._tile, np.empty(800, dtype=np.int64), np.empty(800), out, result)
             outs.append((out[:count].tolist(), result.tolist()))
         assert outs[0] == outs[1] and outs[0][0] == brute_nearest(data, q)[0].tolist()
+
+
+def test_a_query_of_another_shape_is_refused_and_a_strided_one_answered():
+    index = GroupedIndex(3, [2])
+    for p in ([0.0, 0.0, 1.0], [1.0, 1.0, -1.0]):
+        index.add(p)
+    with pytest.raises(ValueError, match=r"query must have shape \(3,\); got \(2,\)"):
+        index.nearest([0.0, 0.0])
+    strided = np.array([[1.0, 9.0], [1.0, 9.0], [-1.0, 9.0]])[:, 0]     # a column: not contiguous
+    assert index.nearest(strided)[0].tolist() == [1]

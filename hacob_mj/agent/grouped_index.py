@@ -62,7 +62,7 @@ class GroupedIndex(StoredPoints):
         self.blocks = [np.array(block, dtype=np.intp) for block in blocks if block]
         self.continuous = np.array([j for j in range(dim) if j not in set(discrete)], dtype=np.intp)
         self._continuous = self.continuous.astype(np.int64)
-        self._reference: list[np.ndarray] | None = None      # each block's values at rest
+        self._reference: list[list[float]] | None = None     # each block's values at rest
         self._sq_max = 0.0                      # max |p_continuous|^2, for the margin
         self._groups: dict[bytes, _Group] = {}
         self._order: list[_Group] = []
@@ -72,7 +72,7 @@ class GroupedIndex(StoredPoints):
         self._values = np.empty((0, dim))      # per group: its values at its fixed coordinates, else 0
         self._fixed = np.empty((0, dim))       # per group: 1 at its fixed coordinates, else 0
         # the flat arrays: group g's float32 rows at store[rows_at[g]:] ((scanned + 1) x
-        # its capacity), its ids and the scan's scratch at ids[slots_at[g]:] (its capacity)
+        # its capacity), its ids at ids[slots_at[g]:] (its capacity)
         self._scan = np.empty(0, dtype=np.int64)          # the groups' scanned coordinates, in turn
         self._scan_at = np.zeros(1, dtype=np.int64)
         self._capacity = np.empty(0, dtype=np.int64)
@@ -163,7 +163,9 @@ class GroupedIndex(StoredPoints):
     def nearest(self, x) -> tuple[np.ndarray, float]:
         if not self._compiled_exact or self._n == 0:
             return super().nearest(x)
-        x = np.asarray(x, dtype=float)
+        x = np.ascontiguousarray(x, dtype=float)           # what the kernel reads, unchecked
+        if x.shape != (self.dim,):
+            raise ValueError(f"query must have shape ({self.dim},); got {x.shape}")
         while True:
             count = kernels(__name__)._grouped_nearest(
                 x, self._p, self._continuous, self._fixed, self._values, self._store, self._rows_at,
