@@ -15,9 +15,9 @@ the sources of ``MODULES``, the numba, numpy and Python versions and the process
 edited kernel is rebuilt, never run stale. Parallel processes wait on one build (a file
 lock). The first build takes about 30 s (README, Speed).
 
-The extension is compiled for the processor it runs on (its vector instructions: the
-late interest scoring's filter runs 2.5 times as fast with them as with the generic
-x86-64 set), where that processor can be identified without loading LLVM (Linux's
+The extension is compiled for the processor it runs on (its vector instructions: a
+prototype of the late interest scoring's filter ran 2.4 times as fast with them as with
+the generic x86-64 set, docs/speed.md), where that processor can be identified without loading LLVM (Linux's
 ``/proc/cpuinfo``); elsewhere for the generic one. A machine with another processor, a
 cluster node sharing the cache folder, say, builds its own. Neither choice changes a
 number: no kernel lets the compiler reorder floating-point sums, and the one allowed to

@@ -44,6 +44,7 @@ from pathlib import Path
 import numpy as np
 
 from .fileio import open_npz, write_atomic
+from .trial_log import world_revision
 
 FORMAT = "hacob-mj trial summary"
 FORMAT_VERSION = 1
@@ -68,10 +69,10 @@ class Summary:
 
 def identity(trial_meta: dict) -> str:
     """The trial's identity as canonical JSON (an absent label is the condition, an absent
-    world revision 1: trials record their world's revision only from 2 on)."""
+    world revision the first: ``trial_log.world_revision``)."""
     meta = dict(trial_meta)
     meta.setdefault("label", meta.get("condition"))
-    meta.setdefault("world_revision", 1)
+    meta["world_revision"] = world_revision(meta)
     return json.dumps({k: meta.get(k) for k in IDENTITY}, sort_keys=True)
 
 

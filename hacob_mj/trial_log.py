@@ -37,6 +37,20 @@ from .fileio import open_npz, write_atomic, write_json_atomic
 from .run_folder import timing_path
 
 ARRAYS = ("m", "s", "babbling_module", "interests", "tool_iteration", "tool_goal", "tool_choice")
+# a trial's world revision (``WorldSpec.revision``) is in its meta from 2 on: absent, it is
+# the first, which every trial made before revisions were recorded ran on (their bytes stay)
+FIRST_REVISION = 1
+
+
+def world_revision(meta: dict) -> int:
+    """The revision of the world a trial's meta says it ran on."""
+    return int(meta.get("world_revision", FIRST_REVISION))
+
+
+def record_world_revision(meta: dict, revision: int) -> None:
+    """Note ``revision`` in a trial's meta (nothing for the first: see ``world_revision``)."""
+    if revision != FIRST_REVISION:
+        meta["world_revision"] = int(revision)
 
 
 @dataclass

@@ -35,14 +35,17 @@ from .nn_index import _EPS32, _REL, SCAN_TILE, StoredPoints, _keep_least, _scan_
 
 
 class _Group:
-    """One pattern: the coordinates it does not fix (``scanned``), how many points it holds
-    and room for how many (its block of the index's flat arrays)."""
+    """One pattern: its number and the coordinates it does not fix (``scanned``); how many
+    points it holds is the index's ``_count[number]`` (what the compiled query reads)."""
 
-    def __init__(self, number: int, scanned: np.ndarray, capacity: int):
+    def __init__(self, index: "GroupedIndex", number: int, scanned: np.ndarray):
+        self._index = index
         self.number = number
         self.scanned = scanned
-        self.n = 0
-        self.capacity = capacity
+
+    @property
+    def n(self) -> int:
+        return int(self._index._count[self.number])
 
 
 class GroupedIndex(StoredPoints):
@@ -100,15 +103,14 @@ class GroupedIndex(StoredPoints):
         if group is None:
             group = self._new_group(key, x0)
         g = group.number
-        if group.n == group.capacity:
+        i = int(self._count[g])
+        if i == self._capacity[g]:
             self._grow(g)
-        i, r = group.n, len(group.scanned)
-        at, cap = int(self._rows_at[g]), group.capacity
+        r, at, cap = len(group.scanned), int(self._rows_at[g]), int(self._capacity[g])
         x32 = x[group.scanned].astype(np.float32)
         self._store[at + i: at + r * cap: cap] = x32
         self._store[at + r * cap + i] = x32 @ x32
         self._ids[self._slots_at[g] + i] = n
-        group.n = i + 1
         self._count[g] = i + 1
         xc = x[self.continuous]
         sq = float(xc @ xc)
@@ -120,7 +122,7 @@ class GroupedIndex(StoredPoints):
         at_rest = key[len(self.discrete) * 8:]
         fixed = np.concatenate([self.discrete, *(b for b, rest in zip(self.blocks, at_rest) if rest)])
         scanned = np.setdiff1d(np.arange(self.dim), fixed).astype(np.intp)
-        group = self._groups[key] = _Group(len(self._order), scanned, 0)
+        group = self._groups[key] = _Group(self, len(self._order), scanned)
         self._order.append(group)
         mask = np.zeros((1, self.dim))
         mask[0, fixed] = 1.0
@@ -142,17 +144,17 @@ class GroupedIndex(StoredPoints):
         rows_at = np.concatenate([[0], np.cumsum(rows * capacity)[:-1]]).astype(np.int64)
         slots_at = np.concatenate([[0], np.cumsum(capacity)[:-1]]).astype(np.int64)
         store = np.empty(int((rows * capacity).sum()), dtype=np.float32)
-        for h, group in enumerate(self._order[:len(self._rows_at)]):     # the new group: nothing yet
-            n, old, new = group.n, int(self._capacity[h]), int(capacity[h])
+        for h in range(len(self._rows_at)):                   # the new group: nothing yet
+            n, old, new = int(self._count[h]), int(self._capacity[h]), int(capacity[h])
             block = self._store[self._rows_at[h]: self._rows_at[h] + rows[h] * old].reshape(rows[h], old)
             store[rows_at[h]: rows_at[h] + rows[h] * new].reshape(rows[h], new)[:, :n] = block[:, :n]
         self._store = store
         ids = np.empty(int(capacity.sum()), dtype=np.int64)
-        for h, group in enumerate(self._order[:len(self._slots_at)]):
-            ids[slots_at[h]: slots_at[h] + group.n] = self._ids[self._slots_at[h]: self._slots_at[h] + group.n]
+        for h in range(len(self._slots_at)):
+            n = int(self._count[h])
+            ids[slots_at[h]: slots_at[h] + n] = self._ids[self._slots_at[h]: self._slots_at[h] + n]
         self._ids = ids
         self._capacity, self._rows_at, self._slots_at = capacity, rows_at, slots_at
-        self._order[g].capacity = int(capacity[g])
 
     def _block(self, g: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Group g's scanned coordinates (rows x capacity, float32), |p|^2 and ids: views."""

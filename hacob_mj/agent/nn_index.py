@@ -576,16 +576,6 @@ def _scan_knn(pt, sq, p, n, x, sq_max, k, approx, out) -> int:
     return count
 
 
-@kernel("f8(f4[:, ::1], f4[::1], i8, f8[::1], f4[::1])")
-def _filter_min(pt, sq, n, x, approx) -> float:
-    """``_scan_filter`` into approx[:n], and its least value (inf when n = 0)."""
-    _scan_filter(pt, sq, n, x, approx)
-    low = np.inf
-    for i in range(n):
-        low = min(low, np.float64(approx[i]))
-    return low
-
-
 @kernel("i8(f8[:, :], i8[:], f8[:], i8[:], f8[:])")
 def _exact_nearest(p, cand, x, ids, dmin) -> int:
     """Among the rows ``cand`` of p, those at the exact minimum of ``sqdist`` to x, ascending

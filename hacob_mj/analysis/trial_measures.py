@@ -68,8 +68,8 @@ class TrialSummary:
 
     @property
     def world_revision(self) -> int:
-        """The revision of the trial's world (absent from its meta: 1)."""
-        return int(self.summary.meta["trial"].get("world_revision", 1))
+        """The revision of the trial's world (``trial_log.world_revision``)."""
+        return trial_log.world_revision(self.summary.meta["trial"])
 
 
 def from_summary(summary: sfile.Summary, path: Path, source: Path) -> TrialSummary:

@@ -33,7 +33,7 @@ from ..dmp import DEFAULT_DMP, DMP_SETS
 from ..imports import is_reference, resolve
 from ..paths import model_path
 from .base import World
-from .spec import WorldSpec
+from .spec import WorldSpec, check_revision
 
 # the tags an entry may carry (``tagged``): what kind of world it is
 TAGS = {
@@ -112,8 +112,7 @@ class WorldEntry:
             raise ValueError(f"a world's name must be letters, digits, '_' or '-' (a ':' makes an import "
                              f"path); got {self.name!r}")
         where = f"world {self.name!r}"
-        if not isinstance(self.revision, int) or isinstance(self.revision, bool) or self.revision < 1:
-            raise ValueError(f"{where}: revision must be an integer >= 1; got {self.revision!r}")
+        check_revision(self.revision, where)
         object.__setattr__(self, "tags", tuple(self.tags))
         unknown = [t for t in self.tags if t not in TAGS]
         if unknown:

@@ -60,6 +60,12 @@ class BehaviourRule:
     tolerance: float = 0.01
 
 
+def check_revision(revision, where: str) -> None:
+    """A world's revision is an integer >= 1 (``WorldSpec.revision``); ValueError otherwise."""
+    if not isinstance(revision, int) or isinstance(revision, bool) or revision < 1:
+        raise ValueError(f"{where}: revision must be an integer >= 1; got {revision!r}")
+
+
 @dataclass(frozen=True)
 class WorldSpec:
     name: str
@@ -93,8 +99,7 @@ class WorldSpec:
     revision: int = 1
 
     def __post_init__(self):
-        if not isinstance(self.revision, int) or isinstance(self.revision, bool) or self.revision < 1:
-            raise ValueError(f"world {self.name!r}: revision must be an integer >= 1; got {self.revision!r}")
+        check_revision(self.revision, f"world {self.name!r}")
         if self.layout is not None and self.layout.dim != self.sensory_dim:
             raise ValueError(f"world {self.name!r}: its outcome layout has {self.layout.dim} values, "
                              f"its sensory bounds {self.sensory_dim}")

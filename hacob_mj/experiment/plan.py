@@ -85,9 +85,9 @@ def _mismatch(meta: dict, task: TrialTask) -> str:
     """How a trial's meta differs from the planned trial's ('' if it is that trial)."""
     planned = {"env": task.world, "world_revision": task.revision, "condition": task.condition,
                "label": task.label, "seed": task.seed, "iterations": task.iterations, "config": task.config}
-    absent = {"label": meta.get("condition"), "world_revision": 1}
+    meta = {**meta, "label": meta.get("label", meta.get("condition")), "world_revision": trial_log.world_revision(meta)}
     for key, want in planned.items():
-        have = meta.get(key, absent.get(key))
+        have = meta.get(key)
         if _canonical(have) != _canonical(want):
             return f"its {key} is {_canonical(have)[:200]}, planned {_canonical(want)[:200]}"
     return ""

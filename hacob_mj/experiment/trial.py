@@ -18,7 +18,7 @@ from ..version import __version__
 from ..envs.base import SimulationError
 from ..agent.architecture import Learner
 from ..agent.conditions import Condition, make_condition, with_overrides
-from ..trial_log import TrialLog, save_timing
+from ..trial_log import TrialLog, record_world_revision, save_timing
 
 PROGRESS_EVERY = 100     # on_progress is called every this many episodes, and at the end
 
@@ -139,8 +139,7 @@ def run_trial(env, condition, iterations: int, seed: int, overrides: dict | None
             "modules": [int(x) for x in numbers],
         },
     )
-    if spec.revision != 1:          # absent: 1 (every trial made before revisions were kept)
-        log.meta["world_revision"] = spec.revision
+    record_world_revision(log.meta, spec.revision)
     return Trial(log=log, wall_time_s=wall)
 
 
