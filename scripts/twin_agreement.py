@@ -36,7 +36,10 @@ CHUNK = 5000
 
 
 def twin_of(world: str) -> str:
-    twin = world.replace("planar_tools", "planar_tools_kinematic", 1)
+    """The kinematic world of ``world``'s DMP set (every planar MuJoCo world has the same
+    twin: ``planar_tools_fast_pydmps2014`` -> ``planar_tools_kinematic_pydmps2014``)."""
+    base, dmp = envs.split_dmp_world_name(world)
+    twin = envs.dmp_world_name("planar_tools_kinematic", dmp) if base.startswith("planar_tools") else world
     if twin not in envs.names():
         raise SystemExit(f"world {world!r} has no kinematic twin registered ({twin!r}); "
                          f"planar MuJoCo worlds: {[n for n in envs.names() if n.startswith('planar_tools') and 'kinematic' not in n]}")

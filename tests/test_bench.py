@@ -9,8 +9,8 @@ from scripts_path import load_script
 def test_world_bench_reports_the_share_of_its_own_floor():
     from hacob_mj.bench import world
     out = world.run(Namespace(world_episodes=6, world_kinematic_episodes=50, world_repeats=1))
-    for key in ("mujoco_execute_random", "mujoco_execute_ball_moving", "kinematic_execute_random",
-                "floor_one_call", "floor_50_calls"):
+    for key in ("mujoco_execute_random", "mujoco_execute_ball_moving", "fast_execute_random",
+                "fast_execute_ball_moving", "kinematic_execute_random", "floor_one_call", "floor_50_calls"):
         assert out[key]["episodes_per_s"] > 0, key
     floor = max(out["floor_one_call"]["episodes_per_s"], out["floor_50_calls"]["episodes_per_s"])
     share = out["mujoco_share_of_floor"]

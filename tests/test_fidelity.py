@@ -31,6 +31,13 @@ MAX_MAGNET_ERROR = 1e-3      # the ball sits on a magnet: the same bound
 N_RANDOM, N_STICK, N_OBJECT = 300, 120, 120
 
 
+@pytest.fixture(scope="module", params=["planar_tools", "planar_tools_fast"])
+def twins(request):
+    """Each planar magnet world in MuJoCo with the kinematic model: the same bounds hold
+    for both (``planar_tools_fast``: one substep while nothing is held, docs/model.md)."""
+    return envs.load(request.param), envs.load("planar_tools_kinematic")
+
+
 @pytest.fixture(scope="module")
 def worlds():
     return envs.load("planar_tools"), envs.load("planar_tools_kinematic")
@@ -60,27 +67,27 @@ def assert_faithful(worlds, M):
     return R
 
 
-def test_random_motor_parameters(worlds):
-    assert_faithful(worlds, np.random.default_rng(1).uniform(-1, 1, (N_RANDOM, 12)))
+def test_random_motor_parameters(twins):
+    assert_faithful(twins, np.random.default_rng(1).uniform(-1, 1, (N_RANDOM, 12)))
 
 
-def test_episodes_that_grasp_sticks(worlds, searched):
+def test_episodes_that_grasp_sticks(twins, searched):
     stick, _ = searched
     assert len(stick) >= 100
-    R = assert_faithful(worlds, stick)
-    assert (behaviour(R, worlds[1].spec.behaviour) == STICK).all()
+    R = assert_faithful(twins, stick)
+    assert (behaviour(R, twins[1].spec.behaviour) == STICK).all()
     moved = moved_sticks(R)
     assert moved[:, 0].sum() >= 20 and moved[:, 1].sum() >= 20      # both tools are exercised
 
 
-def test_episodes_that_move_the_ball(worlds, searched):
+def test_episodes_that_move_the_ball(twins, searched):
     _, obj = searched
     assert len(obj) >= 100
-    R = assert_faithful(worlds, obj)
-    assert (behaviour(R, worlds[1].spec.behaviour) == OBJECT).all()
+    R = assert_faithful(twins, obj)
+    assert (behaviour(R, twins[1].spec.behaviour) == OBJECT).all()
     moved = moved_sticks(R)
     assert moved[:, 0].sum() >= 10 and moved[:, 1].sum() >= 10      # the ball is moved with each stick
-    assert (behaviour(R, worlds[1].spec.behaviour) != HAND).all()
+    assert (behaviour(R, twins[1].spec.behaviour) != HAND).all()
 
 
 @pytest.fixture(scope="module")
@@ -90,9 +97,9 @@ def boxed(worlds, searched):
     return boxed_episodes(worlds[1], searched[1])
 
 
-def test_episodes_that_put_the_ball_in_a_box(worlds, boxed):
+def test_episodes_that_put_the_ball_in_a_box(twins, boxed):
     assert len(boxed) >= 20
-    R = assert_faithful(worlds, boxed)
+    R = assert_faithful(twins, boxed)
     assert len(np.unique(R[:, BOX])) >= 3
 
 
@@ -147,10 +154,10 @@ def test_the_speed_settings_change_no_bit(worlds, searched, setting, tmp_path):
     assert slow.execute_batch(M).tobytes() == fast.tobytes()
 
 
-def test_quiet_steps_run_natively_with_the_bits_of_the_step_by_step_loop(worlds, searched):
+def test_quiet_steps_run_natively_with_the_bits_of_the_step_by_step_loop(twins, searched):
     # execute runs the control steps where no rule can act in mujoco.rollout calls;
     # run_episode (on_step: every step under the rules) calls mj_step once per step
-    mj = worlds[0]
+    mj = twins[0]
     M = np.concatenate([searched[0][:40], searched[1][:40], np.random.default_rng(5).uniform(-1, 1, (40, 12))])
     fast = mj.execute_batch(M)
     assert (moved_sticks(fast).any(axis=1)).sum() >= 60

@@ -248,15 +248,17 @@ def test_register_keeps_working_beside_the_entries(fresh_registry):
 def test_the_shipped_entries():
     """One entry per world, each in every DMP set; the tags say what each world is; the
     dm_control tasks and Gymnasium ids are the entries'."""
-    assert [e.name for e in envs.entries()[:5]] == ["planar_tools", "planar_tools_kinematic",
+    assert [e.name for e in envs.entries()[:6]] == ["planar_tools", "planar_tools_kinematic",
                                                     "planar_tools_kinematic_unclipped", "planar_tools_contact",
-                                                    "arm3d_tools"]
-    assert envs.BUILTIN == envs.entries()[:5]
+                                                    "arm3d_tools", "planar_tools_fast"]
+    assert envs.BUILTIN == envs.entries()[:6]
     assert sorted(envs.dmp_world_name(e.name, dmp) for e in envs.BUILTIN for dmp in DMP_SETS) == sorted(envs._BUILTIN)
     assert envs.tagged("3d") == ["arm3d_tools", "arm3d_tools_explauto2016", "arm3d_tools_pydmps2014"]
     assert envs.tagged("contact") == sorted(envs.dmp_world_name("planar_tools_contact", d) for d in DMP_SETS)
     assert set(envs.tagged("kinematic")) | set(envs.tagged("mujoco")) == set(envs._BUILTIN)
     assert set(envs.tagged("magnets")).isdisjoint(envs.tagged("contact"))
+    assert "planar_tools_fast" in envs.tagged("planar", "mujoco", "magnets")
+    assert envs.entry("planar_tools_fast").dm_task is None and envs.entry("planar_tools_fast").gym == ()
     assert envs.entry("planar_tools_contact").dm_task.endswith("planar_contact:make_environment")
     assert envs.dm_env_names()[:3] == ["arm3d_tools", "planar_tools", "planar_tools_contact"]
     assert list(hacob_mj.gym.ENVIRONMENTS)[:6] == [g.id for e in envs.BUILTIN for g in e.gym]
@@ -277,7 +279,8 @@ def test_listing_the_worlds_and_reading_specs_loads_no_simulator():
         envs.describe(); envs.tagged("mujoco"); envs.dm_env_names(); envs.describe_dm_envs(); envs.entries()
         loaded = sorted(m for m in sys.modules if m.split(".")[0] in ("mujoco", "dm_control", "dm_env", "gymnasium"))
         assert loaded == [], loaded
-        sims = {"planar_mujoco", "arm3d_mujoco", "planar_contact", "tool_task", "mujoco_world", "mujoco_rules"}
+        sims = {"planar_mujoco", "arm3d_mujoco", "planar_contact", "planar_fast", "physics_settings", "tool_task",
+                "mujoco_world", "mujoco_rules"}
         assert sorted(m for m in sys.modules if m.rpartition(".")[2] in sims) == []
         envs.load("planar_tools")
         assert "mujoco" in sys.modules and "dm_control" not in sys.modules     # the task's, only for the task

@@ -2,7 +2,8 @@
 
 Figures: the MuJoCo world one episode per ``execute`` call (the learner's path: one call
 per iteration), on random motor parameters and on episodes that move the ball (welds
-active most of the episode: the costly case); the MuJoCo world batched; the kinematic world
+active most of the episode: the costly case); the same two for ``planar_tools_fast`` (one
+substep while nothing is held); the MuJoCo world batched; the kinematic world
 batched; and the raw physics floor: the same number of physics steps per episode with no
 Python work in between (one ``mj_step`` call of 50 x substeps after ``mj_resetData``), and
 with the Python loop of 50 bare ``mj_step(substeps)`` calls; and the physics of the same
@@ -150,6 +151,11 @@ def run(args) -> dict:
            len(moving), lambda: [world.execute(m) for m in moving])
     record("mujoco_execute_batch_random", "MuJoCo world, execute_batch(M), random m", n,
            lambda: world.execute_batch(M))
+    fast = envs.load("planar_tools_fast")
+    record("fast_execute_random", "planar_tools_fast, execute(m) one per call, random m", n,
+           lambda: [fast.execute(m) for m in M])
+    record("fast_execute_ball_moving", "planar_tools_fast, execute(m) one per call, ball-moving m",
+           len(moving), lambda: [fast.execute(m) for m in moving])
     M_kin = rng.uniform(-1.0, 1.0, (n_kin, world.motor_dim))
     record("kinematic_execute_batch_random", "kinematic world, execute_batch(M), random m", n_kin,
            lambda: kinematic.execute_batch(M_kin))

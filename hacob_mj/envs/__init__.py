@@ -16,11 +16,11 @@ from .registry import (GYM_KINDS, TAGS, GymEnv, WorldEntry, add, add_builtins, d
                        dm_env, dm_env_names, dmp_world_name, entries, entry, load, names, on_add, portable,
                        register, spec, split_dmp_world_name, tagged, tags)
 from .spec import WorldSpec
-from .worlds import arm3d_tools, planar_tools, planar_tools_contact, planar_tools_kinematic
+from .worlds import arm3d_tools, planar_tools, planar_tools_contact, planar_tools_fast, planar_tools_kinematic
 
 # every shipped world, once: the one list of them
 BUILTIN = (planar_tools.ENTRY, planar_tools_kinematic.ENTRY, planar_tools_kinematic.UNCLIPPED,
-           planar_tools_contact.ENTRY, arm3d_tools.ENTRY)
+           planar_tools_contact.ENTRY, arm3d_tools.ENTRY, planar_tools_fast.ENTRY)
 _BUILTIN = add_builtins(BUILTIN)      # every name they registered: every process has them
 
 __all__ = ["BUILTIN", "GYM_KINDS", "TAGS", "GymEnv", "World", "WorldEntry", "WorldSpec", "add", "describe",

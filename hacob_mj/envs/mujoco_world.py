@@ -156,7 +156,7 @@ class MujocoToolWorld(World):
     def __init__(self, spec: WorldSpec, xml_path: str | Path, rules: RuleConfig, commands: dict[str, int]):
         self.spec = spec
         self.xml_path = Path(xml_path)
-        self.model = mujoco.MjModel.from_xml_path(str(self.xml_path))
+        self.model = self._load_model(rules)
         self.data = mujoco.MjData(self.model)
         self.rules = self.rules_class(self.model, self.data, rules)
         self.substeps = substeps_of(self.model)
@@ -200,6 +200,11 @@ class MujocoToolWorld(World):
         if self.sample_steps[-1] != N_STEPS - 1:
             raise ValueError(f"sample steps must end with the last step {N_STEPS - 1}; got {self.sample_steps}")
         self.outcome_reader = OutcomeReader(self.rules, layout, self.box_outcome, spec.name)
+
+    def _load_model(self, rules: RuleConfig) -> mujoco.MjModel:
+        """The world's MjModel from its MJCF (a world that changes the model as it loads it,
+        ``planar_tools_fast``'s lighter arm, overrides this)."""
+        return mujoco.MjModel.from_xml_path(str(self.xml_path))
 
     # ------------------------------------------------------------------ episodes
     def commands(self, m: np.ndarray) -> np.ndarray:

@@ -32,7 +32,6 @@ within the arm's reach, or whose damping cannot bring the ball to rest within th
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from pathlib import Path
 
 import mujoco
@@ -43,11 +42,11 @@ from ..paths import model_path
 from . import deadbeat
 from .ball_clearance import BallClearance
 from .mujoco_world import JointRamp, substeps_of
+from .physics_settings import CONTROL_STEP, PhysicsSettings, dof_inertia
 from .planar_mujoco import MujocoPlanarWorld, PlanarRules
 from .rule_config import RuleConfig
 from .spec import WorldSpec
 from .worlds.planar_tools_contact import CONTACT_RULES, MODEL_FILE
-CONTROL_STEP = 0.04                   # s, the DMP dt
 # The fastest a point of a held stick moves (m/s): measured on the joint paths the ramp
 # produces, over 100 000 random motor vectors (forestier2017, the fastest DMP set; as if
 # stick 1, the longer, were held from step 2, the first a grasp allows): 102.0; on
@@ -100,18 +99,6 @@ def _body_geoms(model, body: int) -> list[int]:
 def _collide(model, g1: int, g2: int) -> bool:
     return bool(model.geom_contype[g1] & model.geom_conaffinity[g2] or
                 model.geom_contype[g2] & model.geom_conaffinity[g1])
-
-
-def dof_inertia(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
-    """Each dof's own inertia (the mass matrix's diagonal: a slide's mass, a hinge's
-    inertia about its axis) in the configuration ``data`` holds."""
-    unit, column, out = np.zeros(model.nv), np.zeros(model.nv), np.empty(model.nv)
-    for d in range(model.nv):
-        unit[:] = 0.0
-        unit[d] = 1.0
-        mujoco.mj_mulM(model, data, column, unit)
-        out[d] = column[d]
-    return out
 
 
 def check_contact_model(model: mujoco.MjModel, data: mujoco.MjData, rules, where: str) -> dict:
@@ -222,54 +209,6 @@ def coarse_substeps_of(model: mujoco.MjModel, substeps: int) -> int:
     if not 1 <= n <= substeps:
         raise ValueError(f"{COARSE_NUMERIC} must lie in [1, hacob_substeps = {substeps}], got {n}")
     return n
-
-
-@dataclass(frozen=True, eq=False)
-class PhysicsSettings:
-    """What follows the timestep in the contact world: the timestep, the servos' gain and
-    bias (``actuator_gainprm[:, 0]``, ``actuator_biasprm[:, :3]``), the grasp welds'
-    solref and the joints' damping (``dof_damping``). The contacts' solref is the fine
-    settings' only: a coarse step is one that no contact can happen in."""
-    substeps: int
-    timestep: float
-    gain: np.ndarray
-    bias: np.ndarray
-    weld_solref: np.ndarray
-    damping: np.ndarray
-
-    @classmethod
-    def of(cls, model: mujoco.MjModel, welds: np.ndarray, substeps: int) -> "PhysicsSettings":
-        """The model's current settings, ``substeps`` per control step."""
-        return cls(substeps, float(model.opt.timestep), model.actuator_gainprm[:, 0].copy(),
-                   model.actuator_biasprm[:, :3].copy(), model.eq_solref[welds].copy(),
-                   model.dof_damping.copy())
-
-    def retimed(self, substeps: int, inertia: np.ndarray) -> "PhysicsSettings":
-        """The same servos and welds at ``substeps`` per control step, still deadbeat: kp
-        (and the gain and offset that scale with it) and a weld's stiffness go as 1 / h^2,
-        kv and a weld's damping as 1 / h (deadbeat.py). A damped dof of inertia I
-        (``inertia``: each dof's own, the mass matrix's diagonal) keeps the distance it
-        coasts from a given speed: explicit Euler at step h with damping b coasts
-        v (I / b - h), so the new damping is I / (I / b - h_self + h), and a ball that
-        changes settings mid-coast comes to rest where it would have at either one
-        (docs/contact.md#fine-only-near-the-ball)."""
-        h = CONTROL_STEP / substeps
-        r = self.timestep / h
-        bias = self.bias * np.array([r * r, r * r, r])
-        damped = self.damping > 0
-        damping = self.damping.copy()
-        damping[damped] = inertia[damped] / (inertia[damped] / self.damping[damped] - self.timestep + h)
-        return PhysicsSettings(substeps, h, self.gain * (r * r), bias, self.weld_solref * np.array([r * r, r]),
-                               damping)
-
-    def apply(self, model: mujoco.MjModel, welds: np.ndarray) -> None:
-        """Write these settings into the model, in place (assigned, never scaled: the same
-        bytes every time)."""
-        model.opt.timestep = self.timestep
-        model.actuator_gainprm[:, 0] = self.gain
-        model.actuator_biasprm[:, :3] = self.bias
-        model.eq_solref[welds] = self.weld_solref
-        model.dof_damping[:] = self.damping
 
 
 def _nothing() -> None:
