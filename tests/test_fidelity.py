@@ -9,6 +9,8 @@ The bounds are what the world achieves, with a margin over the measured worst ca
 that a regression shows. Measured on these sets with the forestier2017 DMP
 (``scripts/twin_agreement.py``, which also runs 200 000 random episodes): every category
 equal; hand at most 6.5e-6 off, magnets 4.5e-4, the ball 2.8e-5; gripper and box identical.
+``planar_tools_fast`` (one substep while nothing is held) meets the same bounds: every
+category equal, hand 5.6e-6, magnets 4.4e-4, ball 2.8e-5 (``--world planar_tools_fast``).
 The distance to the nearest box centre follows the ball, so it cannot be identical where
 the ball is not: it is checked to differ by no more than the ball does.
 """
