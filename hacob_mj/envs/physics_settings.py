@@ -12,6 +12,8 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from . import deadbeat
+
 CONTROL_STEP = 0.04                   # s, the DMP dt
 
 
@@ -73,3 +75,20 @@ class PhysicsSettings:
         model.actuator_biasprm[:, :3] = self.bias
         model.eq_solref[welds] = self.weld_solref
         model.dof_damping[:] = self.damping
+
+
+def mjcf_and_retimed(model: mujoco.MjModel, data: mujoco.MjData, welds: np.ndarray, substeps: int,
+                     other: int, where: str) -> tuple[PhysicsSettings, PhysicsSettings]:
+    """The model's settings (the MJCF's, ``substeps`` per control step) and the same
+    retimed to ``other`` substeps, these checked deadbeat at their timestep (ValueError
+    naming ``where`` and the numbers needed); the model is left at the MJCF's. ``data``
+    at rest (each dof's inertia is read from it)."""
+    mjcf = PhysicsSettings.of(model, welds, substeps)
+    retimed = mjcf.retimed(other, dof_inertia(model, data))
+    retimed.apply(model, welds)
+    try:
+        deadbeat.check_servos(model, where)
+        deadbeat.check_welds(model, welds, where)
+    finally:
+        mjcf.apply(model, welds)
+    return mjcf, retimed

@@ -39,10 +39,9 @@ import numpy as np
 
 from ..dmp import DEFAULT_DMP, N_STEPS
 from ..paths import model_path
-from . import deadbeat
 from .ball_clearance import BallClearance
 from .mujoco_world import JointRamp, substeps_of
-from .physics_settings import CONTROL_STEP, PhysicsSettings, dof_inertia
+from .physics_settings import CONTROL_STEP, PhysicsSettings, dof_inertia, mjcf_and_retimed
 from .planar_mujoco import MujocoPlanarWorld, PlanarRules
 from .rule_config import RuleConfig
 from .spec import WorldSpec
@@ -277,16 +276,9 @@ class MujocoContactWorld(MujocoPlanarWorld):
                              f"must make one control step of {CONTROL_STEP} s (the DMP dt)")
         self.contact_checks = check_contact_model(model, self.data, self.rules, str(self.xml_path))
         # the fine settings (the MJCF's) and the coarse ones, checked deadbeat at their timestep
-        welds = self.rules.welds
-        self.fine = PhysicsSettings.of(model, welds, self.substeps)
-        self.coarse = self.fine.retimed(coarse_substeps_of(model, self.substeps), dof_inertia(model, self.data))
-        self.coarse.apply(model, welds)
-        try:
-            where = f"{self.xml_path} at {COARSE_NUMERIC} = {self.coarse.substeps}"
-            deadbeat.check_servos(model, where)
-            deadbeat.check_welds(model, welds, where)
-        finally:
-            self.fine.apply(model, welds)
+        coarse = coarse_substeps_of(model, self.substeps)
+        self.fine, self.coarse = mjcf_and_retimed(model, self.data, self.rules.welds, self.substeps, coarse,
+                                                  f"{self.xml_path} at {COARSE_NUMERIC} = {coarse}")
         self.coarse_until_grasp = bool(coarse_until_grasp)
         self.coarse_clear_of_ball = self.coarse_until_grasp and bool(coarse_clear_of_ball)
         self.physics = self.fine                  # the settings the model holds now

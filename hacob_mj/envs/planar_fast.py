@@ -30,8 +30,7 @@ import mujoco
 import numpy as np
 
 from ..dmp import DEFAULT_DMP, N_STEPS
-from . import deadbeat
-from .physics_settings import PhysicsSettings, dof_inertia
+from .physics_settings import PhysicsSettings, mjcf_and_retimed
 from .planar_mujoco import MujocoPlanarWorld
 from .rule_config import RuleConfig
 from .spec import WorldSpec
@@ -68,16 +67,9 @@ class MujocoPlanarFastWorld(MujocoPlanarWorld):
         if self._ramp is not None:
             raise ValueError(f"{self.xml_path}: the fast world runs the step's command at every substep; "
                              "its MJCF may not declare a joint ramp (hacob_ramp_substeps)")
-        model, welds = self.model, self.rules.welds
-        self.held = PhysicsSettings.of(model, welds, self.substeps)
-        self.idle = self.held.retimed(idle_substeps, dof_inertia(model, self.data))
-        self.idle.apply(model, welds)
-        try:
-            where = f"{self.xml_path} at {idle_substeps} substep(s) per control step"
-            deadbeat.check_servos(model, where)
-            deadbeat.check_welds(model, welds, where)
-        finally:
-            self.held.apply(model, welds)
+        model = self.model
+        self.held, self.idle = mjcf_and_retimed(model, self.data, self.rules.welds, self.substeps, idle_substeps,
+                                                f"{self.xml_path} at {idle_substeps} substep(s) per control step")
         self.physics = self.held
         # the idle rows: a rollout's inputs (commands, then the welds' on/off) per physics
         # step at the idle settings; the held ones are the base's (_inputs)
