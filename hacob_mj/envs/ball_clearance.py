@@ -5,7 +5,7 @@ chosen so that no stick passes through the ball between two collision checks). A
 step is *clear* when no geom of any stick can come within contact distance of the ball
 during it, whatever the physics does between its substeps. Such a step makes no contact
 at either timestep, so it may run at the coarse settings, whose damping keeps the
-distance a coasting ball travels (``planar_contact.PhysicsSettings.retimed``;
+distance a coasting ball travels (``physics_settings.PhysicsSettings.retimed``;
 docs/contact.md#fine-only-near-the-ball).
 
 The bound, in the plane (every body moves in it; the distance in the plane is at most the

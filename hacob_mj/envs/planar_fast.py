@@ -2,16 +2,15 @@
 nothing is held (docs/model.md#the-fast-mujoco-world).
 
 ``planar_tools`` runs 3 substeps of 0.04 / 3 s in every control step. Three are needed
-only while a stick is held: a weld corrects a rotation linearly, so a held stick turned
-by a whole control step in one substep lags behind the hand (measured: the stick's
-position 0.07 off the kinematic model, the ball's up to 1.9). With nothing held only
-the arm moves, and a deadbeat servo of armature A reaches its target in one substep but
-for the links' own inertia (eps A, eps ~ 1e-3 in planar_tools: the hand 2e-4 off the
-kinematic model at one substep). So this world
+only while a stick is held: a weld corrects its error linearly, so a held stick turned by
+a whole control step in one substep lags behind the hand's arc (sticks and ball then end
+far off the kinematic model's: scripts/fast_world_substeps.py). With nothing held only the
+arm moves, and a deadbeat servo of armature A reaches its target in one substep but for
+the links' own inertia (eps A, eps ~ 1e-3 in planar_tools). So this world
 
 - loads the same MJCF with the arm's links ``arm_mass_scale`` (0.01) times as heavy
-  (every body but the sticks and the ball): eps ~ 1e-5, the hand within 2e-6 at one
-  substep;
+  (every body but the sticks and the ball): eps ~ 1e-5, and one substep tracks the
+  commands as closely as three (the numbers: docs/model.md#the-fast-mujoco-world);
 - runs a control step's physics at ``idle_substeps`` (1) substeps, the servos' gains and
   the welds' stiffness retimed deadbeat (``PhysicsSettings.retimed``), whenever nothing is
   held when its physics runs (a release happens before the step's physics, a grasp
