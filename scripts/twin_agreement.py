@@ -36,14 +36,13 @@ CHUNK = 5000
 
 
 def twin_of(world: str) -> str:
-    """The kinematic world of ``world``'s DMP set (every planar MuJoCo world has the same
-    twin: ``planar_tools_fast_pydmps2014`` -> ``planar_tools_kinematic_pydmps2014``)."""
-    base, dmp = envs.split_dmp_world_name(world)
-    twin = envs.dmp_world_name("planar_tools_kinematic", dmp) if base.startswith("planar_tools") else world
-    if twin not in envs.names():
-        raise SystemExit(f"world {world!r} has no kinematic twin registered ({twin!r}); "
-                         f"planar MuJoCo worlds: {[n for n in envs.names() if n.startswith('planar_tools') and 'kinematic' not in n]}")
-    return twin
+    """The kinematic world of ``world``'s DMP set: every planar magnet world in MuJoCo
+    (``envs.tagged("planar", "mujoco", "magnets")``) has the same twin
+    (``planar_tools_fast_pydmps2014`` -> ``planar_tools_kinematic_pydmps2014``)."""
+    worlds = envs.tagged("planar", "mujoco", "magnets")
+    if world not in worlds:
+        raise SystemExit(f"world {world!r} is not a planar magnet world in MuJoCo; those are: {worlds}")
+    return envs.dmp_world_name("planar_tools_kinematic", envs.split_dmp_world_name(world)[1])
 
 
 def compare(mj, kin, M: np.ndarray, progress: bool = False) -> dict:

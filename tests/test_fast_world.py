@@ -86,3 +86,18 @@ def test_a_joint_ramp_is_refused(tmp_path):
                                  '<numeric name="hacob_ramp_substeps" data="3"/>'))
     with pytest.raises(ValueError, match="may not declare a joint ramp"):
         MujocoPlanarFastWorld(xml_path=path)
+
+
+def test_a_geom_weighed_by_density_is_made_lighter_too(tmp_path):
+    # the lighter arm scales a geom's density where the MJCF gives no mass
+    from hacob_mj.envs.planar_mujoco import MujocoPlanarWorld
+    from hacob_mj.paths import model_path
+    text = model_path("planar_tools.xml").read_text()
+    old = 'fromto="0 0 0.04 0 0.5 0.04" size="0.02" mass="0.001"'
+    assert old in text
+    path = tmp_path / "density.xml"
+    path.write_text(text.replace(old, 'fromto="0 0 0.04 0 0.5 0.04" size="0.02" density="1"'))
+    slow, fast = MujocoPlanarWorld(xml_path=path), MujocoPlanarFastWorld(xml_path=path)
+    b = mujoco.mj_name2id(slow.model, mujoco.mjtObj.mjOBJ_BODY, "segment1")
+    assert 0.0 < slow.model.body_mass[b] < 1e-3 - 1e-6           # weighed by its density, not the MJCF's 0.001
+    assert fast.model.body_mass[b] == pytest.approx(0.01 * slow.model.body_mass[b], rel=1e-12)

@@ -37,13 +37,17 @@ from .worlds.planar_tools import PLANAR_RULES
 
 
 def lighter_arm(path: str | Path, rules: RuleConfig, scale: float) -> mujoco.MjModel:
-    """The MJCF at ``path`` compiled with the mass of every geom outside the sticks' and
-    the ball's bodies times ``scale`` (the arm's links and fingers; the world's static
-    geoms carry none that acts)."""
+    """The MJCF at ``path`` compiled with every geom outside the world body and the sticks'
+    and the ball's bodies (the arm's links and fingers) ``scale`` times as heavy: its mass,
+    or its density where the MJCF gives none (MjSpec's NaN)."""
     spec = mujoco.MjSpec.from_file(str(path))
-    keep = {rules.ball_body, *(s.body for s in rules.sticks)}
+    keep = {"world", rules.ball_body, *(s.body for s in rules.sticks)}
     for geom in spec.worldbody.find_all(mujoco.mjtObj.mjOBJ_GEOM):
-        if geom.parent.name not in keep and geom.parent.name != "world" and not math.isnan(geom.mass):
+        if geom.parent.name in keep:
+            continue
+        if math.isnan(geom.mass):
+            geom.density *= scale
+        else:
             geom.mass *= scale
     return spec.compile()
 
