@@ -90,7 +90,9 @@ class MujocoPlanarFastWorld(MujocoPlanarWorld):
             self.physics = settings
 
     def _fill_controls(self, ctrl_traj: np.ndarray) -> None:
-        super()._fill_controls(ctrl_traj)
+        """The idle rows only: every physics step this world runs reads them (a quiet
+        stretch's rollout, a single idle step's command) or ``data.ctrl`` (a held step, its
+        command written by the rules), never the base's rows."""
         self._idle_rows[:] = ctrl_traj[:, None, :]
 
     def _episode(self, ctrl_traj, out, episode, on_step=None) -> None:
