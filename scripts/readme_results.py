@@ -5,7 +5,8 @@
 Everything between ``<!-- results:begin -->`` and ``<!-- results:end -->`` in README.md is
 regenerated from ``results/cogsci2016/report/report.json`` (kinematic),
 ``results/cogsci2016-mujoco/report/report.json`` (MuJoCo, once it has trials on the default
-DMP) and ``results/pydmps2014/cogsci2016/report/report.json`` (the superseded study): the
+DMP), ``results/cogsci2016-fast/report/report.json`` (MuJoCo on ``planar_tools_fast``, once
+it has trials) and ``results/pydmps2014/cogsci2016/report/report.json`` (the superseded study): the
 trial counts, the verdicts on the paper's findings, Fig. 5's medians beside the authors'
 and Table 1. The block between ``<!-- contact:begin -->`` and ``<!-- contact:end -->``, the
 answer so far to the contact question, is regenerated from the contact study's report and
@@ -29,10 +30,13 @@ from hacob_mj.seeds import format_seeds  # noqa: E402
 
 BEGIN, END = "<!-- results:begin -->", "<!-- results:end -->"
 COMPARE = ROOT / "results/compare/compare.json"
+COMPARE_FAST = ROOT / "results/compare-fast/compare.json"
+FAST = "MuJoCo (fast)"
 STUDIES = {"kinematic": ROOT / "results/cogsci2016/report/report.json",
            "MuJoCo": ROOT / "results/cogsci2016-mujoco/report/report.json",
+           FAST: ROOT / "results/cogsci2016-fast/report/report.json",
            "kinematic, pydmps2014 (superseded)": ROOT / "results/pydmps2014/cogsci2016/report/report.json"}
-REQUIRED = ("kinematic", "kinematic, pydmps2014 (superseded)")   # the MuJoCo study may not have started
+REQUIRED = ("kinematic", "kinematic, pydmps2014 (superseded)")   # the MuJoCo studies may not have started
 CONTACT = ROOT / "results/contact/report/report.json"
 CONTACT_COMPARE = ROOT / "results/compare-contact/compare.json"
 CONTACT_BEGIN, CONTACT_END = "<!-- contact:begin -->", "<!-- contact:end -->"
@@ -75,12 +79,14 @@ def _differences(comparison: dict, a: str, b: str) -> str:
         + f", p {format_p(f['p_holm'])} after correction)" for f in found)
 
 
-def block(reports: dict[str, dict], comparison: dict | None = None) -> str:
+def block(reports: dict[str, dict], comparison: dict | None = None, comparison_fast: dict | None = None) -> str:
     kin = reports["kinematic"]
     old = reports["kinematic, pydmps2014 (superseded)"]
     mj = reports.get("MuJoCo")
+    fast = reports.get(FAST)
     lines = [f"**So far**, on the default (forestier2017) DMP: the kinematic study has {seeds_text(kin)}; "
-             + (f"the MuJoCo study has {seeds_text(mj)}. " if mj else "the MuJoCo study has not started. ")
+             + (f"the MuJoCo study has {seeds_text(mj)}" if mj else "the MuJoCo study has not started")
+             + (f"; the MuJoCo study on `planar_tools_fast` has {seeds_text(fast)}. " if fast else ". ")
              + f"The superseded pydmps2014 kinematic study ({seeds_text(old)}) is in "
              "[`results/pydmps2014/`](results/pydmps2014/README.md). The plan to grow the studies to the "
              "paper's 100 per condition is in [`results/README.md`](results/README.md).", ""]
@@ -89,6 +95,8 @@ def block(reports: dict[str, dict], comparison: dict | None = None) -> str:
     lines.append("- Reports: [kinematic world](results/cogsci2016/report/report.md)"
                  + (", [MuJoCo world](results/cogsci2016-mujoco/report/report.md), the two "
                     "[side by side](results/compare/compare.md)" if mj else "")
+                 + (", [MuJoCo world, `planar_tools_fast`](results/cogsci2016-fast/report/report.md), beside the "
+                    "kinematic world's [side by side](results/compare-fast/compare.md)" if fast else "")
                  + ", [pydmps2014 kinematic world](results/pydmps2014/cogsci2016/report/report.md).")
     for name, report in reports.items():
         if report is None:
@@ -99,6 +107,9 @@ def block(reports: dict[str, dict], comparison: dict | None = None) -> str:
     if mj and comparison:
         lines.append(f"- Kinematic against MuJoCo ([`results/compare/`](results/compare/compare.md)): "
                      f"{_differences(comparison, 'kinematic', 'MuJoCo')}.")
+    if fast and comparison_fast:
+        lines.append(f"- Kinematic against `planar_tools_fast` ([`results/compare-fast/`](results/compare-fast/compare.md)): "
+                     f"{_differences(comparison_fast, 'kinematic', 'fast')}.")
     fig5 = kin["published"]["fig5"]
     lines += ["", "Fig. 5 at 100 000 iterations, medians: ours (kinematic, forestier2017) / the authors' "
               "(exact, 100 trials) / ours on pydmps2014. Bold: our median outside the authors' quartiles.", "",
@@ -166,9 +177,10 @@ def contact_block(contact: dict, magnets: dict, comparison: dict) -> str:
     return "\n".join(lines)
 
 
-def load_comparison() -> dict | None:
-    """The kinematic-against-MuJoCo comparison, once there is one."""
-    return json.loads(COMPARE.read_text()) if COMPARE.is_file() else None
+def load_comparison(path: Path = COMPARE) -> dict | None:
+    """The kinematic-against-MuJoCo comparison at ``path`` (``COMPARE``, ``COMPARE_FAST``),
+    once there is one."""
+    return json.loads(path.read_text()) if path.is_file() else None
 
 
 def load_contact() -> tuple[dict, dict] | None:
@@ -202,7 +214,7 @@ def main() -> int:
     readme = ROOT / "README.md"
     contact = load_contact()
     try:
-        text = rewrite(readme.read_text(), BEGIN, END, block(reports, load_comparison()))
+        text = rewrite(readme.read_text(), BEGIN, END, block(reports, load_comparison(), load_comparison(COMPARE_FAST)))
         if contact is not None and reports["MuJoCo"] is not None:
             text = rewrite(text, CONTACT_BEGIN, CONTACT_END, contact_block(contact[0], reports["MuJoCo"], contact[1]))
     except ValueError as err:

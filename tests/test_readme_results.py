@@ -12,7 +12,7 @@ def test_readme_results_block_matches_the_committed_reports():
     reports = script.load_reports()
     text = (ROOT / "README.md").read_text()
     inside = text.split(script.BEGIN, 1)[1].split(script.END, 1)[0].strip("\n")
-    assert inside == script.block(reports, script.load_comparison()), \
+    assert inside == script.block(reports, script.load_comparison(), script.load_comparison(script.COMPARE_FAST)), \
         "README.md's Results are stale: run scripts/readme_results.py"
     assert "Kinematic against MuJoCo" in inside and "Holm's correction" in inside
 
@@ -67,3 +67,26 @@ def test_seeds_are_written_as_the_ranges_they_are():
     assert script.seeds_text(report) == "seeds 0-8, 19: 20 trials of 100 000 iterations, 10 per condition"
     report["conditions"]["F-RGB"] = {"trials": 1, "seeds": [3]}
     assert script.seeds_text(report) == "seeds 0-8, 19: 11 trials of 100 000 iterations, 1-10 per condition"
+
+
+def test_the_fast_study_gets_its_column_its_verdicts_and_its_comparison_line_once_it_has_a_report():
+    script = load_script("readme_results")
+    reports = script.load_reports()
+    comparison = script.load_comparison()
+    without = dict(reports, **{script.FAST: None})
+    text = script.block(without, comparison, comparison)
+    assert "planar_tools_fast" not in text and script.FAST not in text
+    fast = copy.deepcopy(reports["MuJoCo"])
+    for c in fast["conditions"].values():
+        c["trials"], c["seeds"] = 20, list(range(20))
+    found = copy.deepcopy(comparison)
+    found["significant_after_holm"] = [{"condition": "H-RMB", "measure": "exploration object", "a_median": 2058.5,
+                                        "b_median": 1500.0, "p": 1e-5, "p_holm": 0.0007}]
+    text = script.block(dict(reports, **{script.FAST: fast}), comparison, found)
+    assert "the MuJoCo study on `planar_tools_fast` has seeds 0-19: 120 trials of 100 000 iterations, 20 per condition" in text
+    assert ("- Kinematic against `planar_tools_fast` ([`results/compare-fast/`](results/compare-fast/compare.md)): "
+            "the differences that survive Holm's correction over its 66 tests: H-RMB exploration object "
+            "(2058.5 kinematic, 1500 fast, p 0.0007 after correction).") in text
+    assert f"- The report's verdicts on the paper's findings, {script.FAST} world: " in text
+    header = next(line for line in text.splitlines() if line.startswith("| condition | trials meeting"))
+    assert header.count(script.FAST) == 2          # its waves and its abrupt-changes columns
