@@ -376,3 +376,33 @@ def test_stable_episodes_keep_their_bytes(world):
     assert hashlib.sha256(world.execute_batch(Q[stable]).tobytes()).hexdigest() == \
         "b77b6b1c44815aca4f34f6755015c71e6ded94be580111ae490deca958262052"
     assert np.isfinite(world.execute_batch(Q[unstable])).all()
+
+
+BODIES_XML = """<mujoco><worldbody>
+  <body name="slides"><joint name="sx" type="slide" axis="1 0 0"/><joint name="sy" type="slide" axis="0 1 0"/>
+    <joint name="hz" type="hinge" axis="0 0 -1"/><geom size="0.1" mass="1"/></body>
+  <body name="free" pos="1 0 0"><freejoint/><geom size="0.1" mass="1"/></body>
+  <body name="tilted" pos="2 0 0"><joint type="hinge" axis="1 0 0"/><geom size="0.1" mass="1"/></body>
+</worldbody></mujoco>"""
+
+
+def test_a_grasps_moves_go_through_the_bodys_own_joints_and_refuse_a_body_they_cannot_move():
+    """``translate_body`` moves along slide joints or a free joint's position, and names a
+    body whose joints cannot make the move; ``rotate_about_z`` turns the hinge about z (an
+    axis along -z turns the other way), and names a body without one."""
+    from hacob_mj.envs.mujoco_rules import rotate_about_z, translate_body
+    model = mujoco.MjModel.from_xml_string(BODIES_XML)
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    slides, free, tilted = (model.body(n).id for n in ("slides", "free", "tilted"))
+    translate_body(model, data, slides, np.array([0.25, -0.5, 0.0]))
+    translate_body(model, data, free, np.array([0.1, 0.2, 0.3]))
+    rotate_about_z(model, data, slides, 0.75)
+    assert data.qpos[:3].tolist() == [0.25, -0.5, -0.75]
+    assert data.qpos[3:6].tolist() == [1.1, 0.2, 0.3]
+    mujoco.mj_kinematics(model, data)
+    np.testing.assert_allclose(data.xpos[slides], [0.25, -0.5, 0.0], atol=1e-15)
+    with pytest.raises(ValueError, match=r"body 'slides' cannot be translated by \[0. 0. 1.\] with its slide joints"):
+        translate_body(model, data, slides, np.array([0.0, 0.0, 1.0]))
+    with pytest.raises(ValueError, match="body 'tilted' has no hinge about z to rotate it with"):
+        rotate_about_z(model, data, tilted, 0.1)

@@ -73,6 +73,10 @@ def _id(model, objtype, name: str, what: str) -> int:
 
 
 _CONSTRAINT = int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT)
+# joint kinds as plain ints: comparing an MjModel entry with the enum itself costs
+# microseconds a time, and a grasp's moves compare a few (docs/speed.md)
+_FREE, _SLIDE, _HINGE = (int(k) for k in (mujoco.mjtJoint.mjJNT_FREE, mujoco.mjtJoint.mjJNT_SLIDE,
+                                          mujoco.mjtJoint.mjJNT_HINGE))
 
 
 def welds_only_constraints(model: mujoco.MjModel, welds) -> bool:
@@ -373,19 +377,19 @@ def translate_body(model, data, body: int, delta: np.ndarray) -> None:
     """Move ``body`` by the world vector ``delta`` through its own joints: the first 3
     qpos of a free joint, or its slide joints (axes taken as orthonormal)."""
     start, num = int(model.body_jntadr[body]), int(model.body_jntnum[body])
+    kinds, adrs, qpos, axes = model.jnt_type, model.jnt_qposadr, data.qpos, data.xaxis
     moved = np.zeros(3)
     for j in range(start, start + num):
-        adr = int(model.jnt_qposadr[j])
-        kind = model.jnt_type[j]
-        if kind == mujoco.mjtJoint.mjJNT_FREE:
-            data.qpos[adr:adr + 3] += delta
+        adr, kind = int(adrs[j]), int(kinds[j])
+        if kind == _FREE:
+            qpos[adr:adr + 3] += delta
             return
-        if kind == mujoco.mjtJoint.mjJNT_SLIDE:
-            axis = data.xaxis[j]
+        if kind == _SLIDE:
+            axis = axes[j]
             step = float(axis @ delta)
-            data.qpos[adr] += step
+            qpos[adr] += step
             moved += step * axis
-    if np.linalg.norm(moved - delta) > 1e-9:
+    if dist(moved.tolist(), np.asarray(delta, float).tolist()) > 1e-9:
         name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, body)
         raise ValueError(f"body {name!r} cannot be translated by {delta} with its slide joints")
 
@@ -393,9 +397,11 @@ def translate_body(model, data, body: int, delta: np.ndarray) -> None:
 def rotate_about_z(model, data, body: int, angle: float) -> None:
     """Turn ``body`` by ``angle`` rad about its hinge joint with a z axis."""
     start, num = int(model.body_jntadr[body]), int(model.body_jntnum[body])
+    kinds, axes = model.jnt_type, data.xaxis
     for j in range(start, start + num):
-        if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE and abs(abs(data.xaxis[j][2]) - 1.0) < 1e-9:
-            data.qpos[model.jnt_qposadr[j]] += angle * np.sign(data.xaxis[j][2])
+        z = float(axes[j, 2])
+        if int(kinds[j]) == _HINGE and abs(abs(z) - 1.0) < 1e-9:
+            data.qpos[int(model.jnt_qposadr[j])] += angle if z > 0.0 else -angle
             return
     name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, body)
     raise ValueError(f"body {name!r} has no hinge about z to rotate it with")
