@@ -213,6 +213,8 @@ def test_slices_in_two_folders_make_one_study_of_whole_seeds(tmp_path, capsys):
     a = write_trials(tmp_path / "a", conditions=conds, seeds=(0, 1))
     b = write_trials(tmp_path / "b", conditions=("H-RMB",), seeds=(5,))
     study, pending = tmp_path / "study", tmp_path / "pending"
+    pending.mkdir()
+    (pending / "README.md").write_text("what waits here")    # a study's, which keeps pending/ in git
     args = ["summarize", str(a), str(b), "--out", str(study), "--whole-seeds", "--pending", str(pending),
             "--no-progress"]
     assert cli.main(args) == 0
@@ -232,6 +234,7 @@ def test_slices_in_two_folders_make_one_study_of_whole_seeds(tmp_path, capsys):
     assert "1 of them moved from" in out and "not yet whole" not in out
     assert (study / "H-RMB" / "trial-5.summary.npz").read_bytes() == waiting
     assert not list(pending.rglob("*.npz")) and not (pending / "H-RMB").exists()
+    assert [p.name for p in pending.iterdir()] == ["README.md"]
     # without --pending the unfinished seeds are only named
     c = write_trials(tmp_path / "c", conditions=("H-RMB",), seeds=(7,))
     assert cli.main(["summarize", str(a), str(c), "--out", str(study), "--whole-seeds", "--no-progress"]) == 0
