@@ -8,6 +8,7 @@ time goes in the timing sidecar, not in the file).
 from __future__ import annotations
 
 import time
+from contextlib import nullcontext
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -16,6 +17,7 @@ import numpy as np
 
 from ..version import __version__
 from ..envs.base import SimulationError
+from ..envs.mujoco_messages import counted_warnings
 from ..agent.architecture import Learner
 from ..agent.conditions import Condition, make_condition, with_overrides
 from ..trial_log import TrialLog, record_world_revision, save_timing
@@ -25,13 +27,17 @@ PROGRESS_EVERY = 100     # on_progress is called every this many episodes, and a
 
 @dataclass
 class Trial:
+    """A trial's log, its wall time and the MuJoCo warning messages it met (counted, not
+    printed: every one in an episode the world ran again, or the trial would have failed;
+    ``envs.mujoco_messages``)."""
     log: TrialLog
     wall_time_s: float
+    mujoco_warnings: int = 0
 
     def save(self, path) -> Path:
         """Write the trial file (atomic) and its timing sidecar."""
         out = self.log.save(path)
-        save_timing(out, self.wall_time_s, episodes=self.log.n)
+        save_timing(out, self.wall_time_s, episodes=self.log.n, mujoco_warnings=self.mujoco_warnings)
         return out
 
 
@@ -90,7 +96,8 @@ def run_trial(env, condition, iterations: int, seed: int, overrides: dict | None
         from tqdm import tqdm
         bar = tqdm(total=n, desc=f"{cond.name} seed {seed}", unit="it", mininterval=0.5)
     start = time.perf_counter()
-    try:
+    # the bar closed however the loop ends (a tqdm bar is its own context manager)
+    with bar if bar is not None else nullcontext(), counted_warnings() as warnings:
         for t in range(n):
             plan = learner.plan_bootstrap(rng) if t < cond.bootstrap else learner.plan(rng)
             try:
@@ -114,9 +121,6 @@ def run_trial(env, condition, iterations: int, seed: int, overrides: dict | None
                 bar.update(1)
             if on_progress is not None and ((t + 1) % PROGRESS_EVERY == 0 or t + 1 == n):
                 on_progress(t + 1, n)
-    finally:
-        if bar is not None:
-            bar.close()
     if learner.defers_interest:
         interests = learner.interest_log()          # scored now, the same numbers
     wall = time.perf_counter() - start
@@ -140,7 +144,7 @@ def run_trial(env, condition, iterations: int, seed: int, overrides: dict | None
         },
     )
     record_world_revision(log.meta, spec.revision)
-    return Trial(log=log, wall_time_s=wall)
+    return Trial(log=log, wall_time_s=wall, mujoco_warnings=warnings.count)
 
 
 def _tool_goal_dim(spec) -> int:

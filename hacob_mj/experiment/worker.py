@@ -4,7 +4,8 @@
 ``trial_ref`` and writes the trial file, its timing sidecar and its summary (read back from
 the file written, so that it is the summary of the file's float32 values); it never raises for a
 failing trial, it returns a result dict (``status`` 'done' or 'failed', ``wall_time_s``,
-``cpu_time_s``, ``host``, ``error``, ``traceback``) that the driver records. The trial
+``cpu_time_s``, ``host``, ``mujoco_warnings`` for a ``Trial``, ``error``, ``traceback``)
+that the driver records. The trial
 function is named as "module:function" so that another process, or another machine, can
 import it.
 """
@@ -84,12 +85,14 @@ def execute(task: TrialTask, out_dir: str | os.PathLike, trial_ref: str,
         # CPU time: what the trial costs, whatever else the machine was doing meanwhile
         cpu = time.process_time() - cpu0
         getattr(trial, "log", trial).save(path)
+        # MuJoCo's warning messages, counted (every one in an episode the world ran again)
+        warned = {"mujoco_warnings": int(trial.mujoco_warnings)} if hasattr(trial, "mujoco_warnings") else {}
         trial_log.save_timing(path, wall, cpu_time_s=cpu, host=socket.gethostname(),
-                              episodes=task.episodes)
+                              episodes=task.episodes, **warned)
         # last: a trial is complete with its summary (imported here: it loads scipy)
         from ..trial_summary import write_summary
         write_summary(path)
-        return {"status": "done", "wall_time_s": wall, "cpu_time_s": cpu, "host": socket.gethostname()}
+        return {"status": "done", "wall_time_s": wall, "cpu_time_s": cpu, "host": socket.gethostname(), **warned}
     except Exception as err:  # noqa: BLE001 - reported, the suite goes on
         return {"status": "failed", "wall_time_s": time.perf_counter() - t0,
                 "host": socket.gethostname(), "error": f"{type(err).__name__}: {err}",
