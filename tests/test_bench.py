@@ -2,6 +2,7 @@
 scripts/bench_compare.py reads and compares bench JSON as it says."""
 from argparse import Namespace
 
+import numpy as np
 import pytest
 from scripts_path import load_script
 
@@ -56,3 +57,19 @@ def test_the_parts_script_times_each_part_of_an_episode_and_of_the_late_scoring(
     scoring = parts.scoring_parts(1, goals=600)
     assert scoring["whole_s"] > 0 and scoring["per_goal_us"] > 0
     assert sorted(parts.tree_parts(1, points=100)) == [(2, 1), (2, 21), (6, 1), (6, 21)]
+
+
+def test_the_late_episodes_script_counts_held_steps_and_steps_holding_the_ball():
+    from hacob_mj import envs
+    from test_mujoco_world import REGRASP_WITH_BALL
+    late = load_script("late_episodes")
+    world = envs.load("planar_tools_fast")
+    grasp = np.array(REGRASP_WITH_BALL)
+    rec = world.run_episode(grasp)
+    holding = np.asarray(rec["held"]).any(axis=-1)
+    r = late.late_steps(world, np.stack([grasp, grasp]))
+    assert r["held"] == holding.sum() > 0 and r["ball_pct"] == 100.0
+    assert r["held_with_ball"] == (holding & (np.asarray(rec["caught_by"]) >= 0)).sum() > 0
+    open_hand = np.zeros(12)
+    open_hand[9:] = 1.0                   # the gripper's DMP held open: nothing is grasped
+    assert late.late_steps(world, open_hand[None])["held"] == 0
