@@ -1,4 +1,5 @@
 """MuJoCo's warning messages during a trial are counted, not printed (envs.mujoco_messages)."""
+import ctypes
 import threading
 
 import mujoco
@@ -20,21 +21,32 @@ def unstable_step():
 
 def test_messages_are_counted_for_the_counting_thread_and_the_handler_put_back(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
-    before = mujoco.get_mju_user_warning()
-    with counted_warnings() as outer:
-        unstable_step()
-        with counted_warnings() as inner:
-            unstable_step()
-            unstable_step()
-        # another thread that does not count gets the messages printed, not counted here
-        other = threading.Thread(target=unstable_step)
-        other.start()
-        other.join()
-    assert (outer.count, inner.count) == (1, 2)
-    assert inner.first[0].startswith("Nan, Inf or huge value in QVEL at DOF 0")
-    assert "WARNING: Nan, Inf or huge value in QVEL" in capsys.readouterr().err
-    assert mujoco.get_mju_user_warning() is before
-    assert not (tmp_path / "MUJOCO_LOG.TXT").exists()
+    original = mujoco.get_mju_user_warning()
+    got = []
+    for previous in (None, got.append, ctypes.CFUNCTYPE(None, ctypes.c_char_p)(got.append)):
+        mujoco.set_mju_user_warning(previous)
+        try:
+            with counted_warnings() as outer:
+                unstable_step()
+                with counted_warnings() as inner:
+                    unstable_step()
+                    unstable_step()
+                # another thread that does not count: to the handler there before, not counted here
+                other = threading.Thread(target=unstable_step)
+                other.start()
+                other.join()
+            assert (outer.count, inner.count) == (1, 2)
+            assert inner.first[0].startswith("Nan, Inf or huge value in QVEL at DOF 0")
+            unstable_step()                          # the handler there before, back in place
+        finally:
+            mujoco.set_mju_user_warning(original)
+        if previous is None:
+            assert capsys.readouterr().err.count("WARNING: Nan, Inf or huge value in QVEL") == 1
+            assert (tmp_path / "MUJOCO_LOG.TXT").read_text().count("QVEL") == 1     # MuJoCo's own, after
+        else:
+            assert len(got) == 2 and all(b"QVEL at DOF 0" in bytes(m, "utf-8") if isinstance(m, str) else
+                                         b"QVEL at DOF 0" in m for m in got)
+            got.clear()
 
 
 def test_a_trials_rerun_episodes_are_counted_not_printed(tmp_path, monkeypatch, capfd):

@@ -12,11 +12,13 @@ run's manifest: ``mujoco_warnings``).
 
 MuJoCo's handler is one per process: the first ``counted_warnings`` to enter installs ours
 and the last to leave puts back what was there; a message is counted for the thread whose
-MuJoCo call raised it (our worlds step in the calling thread), and printed as before when
+MuJoCo call raised it (our worlds step in the calling thread), and passed to the handler
+that was there before (dm_control, once imported, installs one that logs) or printed when
 that thread is not counting.
 """
 from __future__ import annotations
 
+import ctypes
 import sys
 import threading
 from contextlib import contextmanager
@@ -49,6 +51,8 @@ def _handler(message: str) -> None:
     counts = getattr(_local, "counts", None)
     if counts:
         counts[-1].add(message)
+    elif isinstance(_previous, ctypes._CFuncPtr):     # a C callback (dm_control's logs it): bytes
+        _previous(message.encode())
     elif _previous is not None:
         _previous(message)
     else:                             # MuJoCo's own default, less its log file
