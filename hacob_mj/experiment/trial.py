@@ -97,7 +97,7 @@ def run_trial(env, condition, iterations: int, seed: int, overrides: dict | None
         bar = tqdm(total=n, desc=f"{cond.name} seed {seed}", unit="it", mininterval=0.5)
     start = time.perf_counter()
     # the bar closed however the loop ends (a tqdm bar is its own context manager)
-    with bar if bar is not None else nullcontext(), counted_warnings() as warnings:
+    with bar if bar is not None else nullcontext(), counted_warnings() as messages:
         for t in range(n):
             plan = learner.plan_bootstrap(rng) if t < cond.bootstrap else learner.plan(rng)
             try:
@@ -144,7 +144,7 @@ def run_trial(env, condition, iterations: int, seed: int, overrides: dict | None
         },
     )
     record_world_revision(log.meta, spec.revision)
-    return Trial(log=log, wall_time_s=wall, mujoco_warnings=warnings.count)
+    return Trial(log=log, wall_time_s=wall, mujoco_warnings=messages.count)
 
 
 def _tool_goal_dim(spec) -> int:
